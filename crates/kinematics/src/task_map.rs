@@ -56,4 +56,21 @@ pub trait TaskMap {
         dtheta: ColRef<'_, f64>,
         out: MatMut<'_, f64>,
     ) -> Result<(), KinematicsError>;
+
+    /// Second directional derivative of the Jacobian,
+    /// `Σᵢⱼ ∂²J/∂θᵢ∂θⱼ uᵢ wⱼ` (m×n): the derivative of `J̇(θ, u)` along `w`.
+    ///
+    /// Sub-tasks that depend on `J` (manipulability) need it for their
+    /// Hessian, and the null-space law needs that Hessian for `ġ`.
+    ///
+    /// # Errors
+    /// Wrong sizes or non-finite entries.
+    fn jacobian_second_rate(
+        &self,
+        ws: &mut Self::Workspace,
+        theta: ColRef<'_, f64>,
+        u: ColRef<'_, f64>,
+        w: ColRef<'_, f64>,
+        out: MatMut<'_, f64>,
+    ) -> Result<(), KinematicsError>;
 }
