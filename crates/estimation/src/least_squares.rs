@@ -1,0 +1,151 @@
+//! Least-squares update with its information matrix, eqs. (46)–(48), and the
+//! constant-gain gradient law of the earlier works.
+//!
+//! Eq. (46) is `φ̂̇ = Γ Y_fᵀ M̂⁻ᵀ z = Γ Wᵀ z` with `W = M̂⁻¹ Y_f`; eq. (47) is
+//! `d/dt Γ⁻¹ = Wᵀ W`, equivalently (48) `Γ̇ = −Γ Wᵀ W Γ`.
+//!
+//! **Choice of state: the information matrix `R = Γ⁻¹`, integrated with (47).**
+//! `Ṙ = WᵀW` is positive semidefinite and linear in nothing but the data, so `R`
+//! only grows from the SPD `R(t0) = Γ(t0)⁻¹` and stays SPD under any integrator
+//! step with positive weights; it is stored symmetric (and `Ṙ` is computed
+//! exactly symmetric, so it stays so). Γ-products `Γ x = R⁻¹ x` go through a
+//! Cholesky factor of `R`. Integrating (48) instead is stiff where `M̂⁻¹` is
+//! large (its rate is quadratic in `Γ`, with the `M̂⁻²` weight of `WᵀW`, and
+//! its explicit steps can leave the SPD cone), while (47) is the same
+//! equation with a right-hand side independent of the state. Both describe the
+//! same `Γ(t)` in exact arithmetic.
+
+use crate::EstimationError;
+use crate::spd_factor::SpdFactor;
+use faer::linalg::matmul::matmul;
+use faer::reborrow::ReborrowMut;
+use faer::{Accum, ColMut, ColRef, MatMut, MatRef, Par};
+
+/// The parameter update law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Update {
+    /// Least squares, eqs. (46)–(47): `φ̂̇ = Γ Wᵀ z`, `Ṙ = Wᵀ W` (`R = Γ⁻¹`).
+    #[default]
+    LeastSquares,
+    /// Gradient law with the constant gain `Γ = Γ(t0)` (the paper's refs. 5, 9, 13):
+    /// `φ̂̇ = Γ Wᵀ z`, `Ṙ = 0`.
+    Gradient,
+}
+
+/// Relative tolerance of the symmetry check on `Γ(t0)`.
+const SYMMETRY_TOLERANCE: f64 = 1e-12;
+
+/// The Cholesky factor of the information matrix `R = Γ⁻¹` (p×p).
+#[derive(Debug)]
+pub(crate) struct Gain {
+    factor: SpdFactor,
+}
+
+impl Gain {
+    /// Buffers for `p` parameters.
+    pub(crate) fn new(p: usize) -> Self {
+        Self {
+            factor: SpdFactor::new(p),
+        }
+    }
+
+    /// Information matrix at `t0`: checks that `Γ(t0)` (p×p) is symmetric and
+    /// positive definite and writes `R(t0) = Γ(t0)⁻¹` (symmetric) into `r0`.
+    ///
+    /// # Errors
+    /// [`EstimationError::GainNotSymmetric`], [`EstimationError::GainNotPositiveDefinite`].
+    pub(crate) fn initial_information(
+        &mut self,
+        gamma0: MatRef<'_, f64>,
+        mut r0: MatMut<'_, f64>,
+    ) -> Result<(), EstimationError> {
+        let p = gamma0.nrows();
+        let mut largest = 0.0_f64;
+        for j in 0..p {
+            for i in 0..p {
+                largest = largest.max(gamma0[(i, j)].abs());
+            }
+        }
+        for j in 0..p {
+            for i in j + 1..p {
+                let (value, mirror) = (gamma0[(i, j)], gamma0[(j, i)]);
+                if (value - mirror).abs() > SYMMETRY_TOLERANCE * largest {
+                    return Err(EstimationError::GainNotSymmetric {
+                        row: i,
+                        col: j,
+                        value,
+                        mirror,
+                    });
+                }
+            }
+        }
+        self.factor.factor(gamma0, "Gamma(t0)").map_err(|e| {
+            EstimationError::GainNotPositiveDefinite {
+                lambda_min: e.lambda_min,
+            }
+        })?;
+        for j in 0..p {
+            for i in 0..p {
+                r0[(i, j)] = if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        self.factor.solve_in_place(r0.rb_mut());
+        for j in 0..p {
+            for i in j + 1..p {
+                let mean = 0.5 * (r0[(i, j)] + r0[(j, i)]);
+                r0[(i, j)] = mean;
+                r0[(j, i)] = mean;
+            }
+        }
+        Ok(())
+    }
+
+    /// Factors the information matrix `R` (p×p, lower triangle read).
+    ///
+    /// # Errors
+    /// [`EstimationError::InformationNotPositiveDefinite`].
+    pub(crate) fn factor_information(&mut self, r: MatRef<'_, f64>) -> Result<(), EstimationError> {
+        self.factor.factor(r, "information matrix").map_err(|e| {
+            EstimationError::InformationNotPositiveDefinite {
+                lambda_min: e.lambda_min,
+            }
+        })
+    }
+
+    /// Overwrites `x` (p) with `Γ x = R⁻¹ x`, using the last factor of `R`.
+    pub(crate) fn apply_gain(&mut self, x: ColMut<'_, f64>) {
+        self.factor.solve_in_place(x.as_mat_mut());
+    }
+}
+
+/// Raw update, eq. (46) before projection: writes `Wᵀ z` (p) into `d`; follow
+/// with [`Gain::apply_gain`] for `d = Γ Wᵀ z`.
+pub(crate) fn regressor_times_error(w: MatRef<'_, f64>, z: ColRef<'_, f64>, d: ColMut<'_, f64>) {
+    matmul(d, Accum::Replace, w.transpose(), z, 1.0, Par::Seq);
+}
+
+/// Information rate, eq. (47), scaled by `weight ∈ [0, 1]` (the projection's
+/// share, `1` when it does not act): `Ṙ = weight · Wᵀ W` for least squares, `0`
+/// for the gradient law. Computed entry by entry so that `Ṙ` is exactly symmetric.
+pub(crate) fn information_rate(
+    update: Update,
+    w: MatRef<'_, f64>,
+    weight: f64,
+    mut r_dot: MatMut<'_, f64>,
+) {
+    if update == Update::Gradient {
+        r_dot.fill(0.0);
+        return;
+    }
+    let p = w.ncols();
+    for j in 0..p {
+        for i in j..p {
+            let mut sum = 0.0;
+            for k in 0..w.nrows() {
+                sum += w[(k, i)] * w[(k, j)];
+            }
+            r_dot[(i, j)] = weight * sum;
+            r_dot[(j, i)] = weight * sum;
+        }
+    }
+}

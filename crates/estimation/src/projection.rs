@@ -1,0 +1,285 @@
+//! Admissible parameter set and the smooth projection of the update (the
+//! paper's Remark 4; ERRATA E3 and E6).
+//!
+//! Without a projection `M̂ = M(θ; φ̂)` loses definiteness within about 0.35 s
+//! on the paper's arm (ERRATA E6), and eq. (33) has no `M̂⁻¹`. The set is built
+//! from the model's [`InertiaCertificate`]: blocks `B_k(φ) = Σᵢ φᵢ A_{k,i}`
+//! with `M(θ;φ) ⪰ scale · min_k λ_min(B_k(φ)) · I` for every `θ`. With a margin
+//! `μ > 0`,
+//!
+//! ```text
+//! S    = {φ : λ_min(B_k(φ)) ≥ μ for every block k}     (LMIs in φ, convex)
+//! h(φ) = min_k λ_min(B_k(φ)) − μ                       (concave, S = {h ≥ 0})
+//! ∇h   = (vᵀ A_{k,i} v)_i                              (v: unit eigenvector of the
+//!                                                      smallest eigenvalue of the
+//!                                                      minimising block k)
+//! ```
+//!
+//! so on `S`, `M(θ;φ̂) ⪰ scale · μ · I` for every `θ`. `∇h` is a supergradient of
+//! the concave `h` (a gradient wherever that eigenvalue is simple), and
+//! `∇hᵀφ = λ_min(B_k(φ)) = h + μ > 0` on `S`, so `∇h ≠ 0` there.
+//!
+//! **The projection** (least squares with projection in the manner of Ioannou
+//! and Sun, the paper's ref. 17), made Lipschitz with a boundary layer of width
+//! `ε > 0` so that adaptive integrators see no discontinuity. With the raw
+//! update `d = Γ Wᵀ z` and `c = clamp(1 − h/ε, 0, 1)`:
+//!
+//! ```text
+//! if c > 0 and ∇hᵀd < 0 (d points out of S):
+//!     φ̂̇ = d − c · Γ∇h (∇hᵀd) / (∇hᵀΓ∇h),     Ṙ = (1 − c) · WᵀW
+//! otherwise:
+//!     φ̂̇ = d,                                  Ṙ = WᵀW (eq. 47)
+//! ```
+//!
+//! The correction vanishes continuously as `∇hᵀd → 0⁻` and as `h → ε`. Along
+//! it `ḣ = (1 − c) ∇hᵀd`, which is zero at `h = 0`: the outward part is removed
+//! entirely there and `S` is invariant. The information matrix stops growing in
+//! proportion to `c` (`Γ` stops shrinking while the projection acts).
+//!
+//! **What survives of the Lyapunov argument (C2).** With `φ̃ = φ − φ̂` and
+//! `z = W φ̃` (34), `V̇₁ = −½|z|² − ½c|z|² − φ̃ᵀR(φ̂̇ − d)`, and
+//! `φ̃ᵀR(φ̂̇ − d) = −c (∇hᵀφ̃)(∇hᵀd)/(∇hᵀΓ∇h)`. By concavity
+//! `∇hᵀφ̃ ≥ h(φ) − h(φ̂)`, which is positive when `c > 0` (so `h(φ̂) < ε`) if the
+//! **true `φ` lies in `{h ≥ ε}`**. That is the requirement on the set: the true
+//! parameters must satisfy `min_k λ_min(B_k(φ)) ≥ μ + ε`; then `V̇₁ ≤ −½|z|²`
+//! still holds and (C3) becomes an inequality while the projection acts. For the
+//! paper's arm `λ_min(K₀(φ)) ≈ 0.0061` and `λ_min(K₀(½φ)) ≈ 0.0031`, so
+//! `μ = ε = 0.001` admits both the true and the halved estimate.
+
+use crate::EstimationError;
+use crate::symmetric_eigen::SymmetricEigen;
+use faer::reborrow::{Reborrow, ReborrowMut};
+use faer::{Col, ColMut, ColRef, Mat};
+use selfmotion_model::InertiaCertificate;
+use selfmotion_model::check::check_col;
+
+/// Relative tolerance of the symmetry check on the certificate's matrices.
+const SYMMETRY_TOLERANCE: f64 = 1e-12;
+
+/// One block `B_k(φ) = Σᵢ φᵢ A_{k,i}` with its evaluation buffers.
+#[derive(Debug)]
+struct Block {
+    coefficients: Vec<Mat<f64>>,
+    value: Mat<f64>,
+    eigen: SymmetricEigen,
+}
+
+/// The admissible set `S = {φ : λ_min(B_k(φ)) ≥ μ ∀k}` of an inertia
+/// certificate, with margin `μ` and boundary layer `ε`, and the constraint
+/// `h(φ) = min_k λ_min(B_k(φ)) − μ` with its gradient ([module docs](self)).
+///
+/// Every buffer is allocated by [`AdmissibleSet::new`]; evaluations allocate nothing.
+#[derive(Debug)]
+pub struct AdmissibleSet {
+    blocks: Vec<Block>,
+    scale: f64,
+    margin: f64,
+    boundary_layer: f64,
+    gradient: Col<f64>,
+}
+
+impl AdmissibleSet {
+    /// The set of `certificate` with margin `μ = margin > 0` and boundary layer
+    /// `ε = boundary_layer > 0` (both in the units of `B_k`, for the planar arms
+    /// kg·m²). For the paper's arm `μ = ε = 0.001` are sensible.
+    ///
+    /// # Errors
+    /// [`EstimationError::InvalidSetting`] for `μ` or `ε` not finite and `> 0`;
+    /// [`EstimationError::InvalidCertificate`] for a certificate with no block,
+    /// no parameter, blocks of different parameter counts, non-square,
+    /// non-symmetric or non-finite matrices, or a scale not finite and `> 0`.
+    pub fn new(
+        certificate: InertiaCertificate,
+        margin: f64,
+        boundary_layer: f64,
+    ) -> Result<Self, EstimationError> {
+        positive("margin", margin)?;
+        positive("boundary_layer", boundary_layer)?;
+        let InertiaCertificate { blocks, scale } = certificate;
+        let invalid = |block, why| Err(EstimationError::InvalidCertificate { block, why });
+        if !(scale.is_finite() && scale > 0.0) {
+            return invalid(0, "scale must be finite and > 0");
+        }
+        let Some(first) = blocks.first() else {
+            return invalid(0, "no block");
+        };
+        let p = first.len();
+        if p == 0 {
+            return invalid(0, "no parameter");
+        }
+        let mut checked = Vec::with_capacity(blocks.len());
+        for (k, coefficients) in blocks.into_iter().enumerate() {
+            if coefficients.len() != p {
+                return invalid(k, "parameter count differs from block 0");
+            }
+            let dim = coefficients[0].nrows();
+            for a in &coefficients {
+                if a.nrows() != dim || a.ncols() != dim || dim == 0 {
+                    return invalid(
+                        k,
+                        "coefficient matrices must be square, non-empty, one size",
+                    );
+                }
+                let mut largest = 0.0_f64;
+                for j in 0..dim {
+                    for i in 0..dim {
+                        if !a[(i, j)].is_finite() {
+                            return invalid(k, "non-finite coefficient");
+                        }
+                        largest = largest.max(a[(i, j)].abs());
+                    }
+                }
+                for j in 0..dim {
+                    for i in j + 1..dim {
+                        if (a[(i, j)] - a[(j, i)]).abs() > SYMMETRY_TOLERANCE * largest {
+                            return invalid(k, "non-symmetric coefficient");
+                        }
+                    }
+                }
+            }
+            checked.push(Block {
+                coefficients,
+                value: Mat::zeros(dim, dim),
+                eigen: SymmetricEigen::new(dim),
+            });
+        }
+        Ok(Self {
+            blocks: checked,
+            scale,
+            margin,
+            boundary_layer,
+            gradient: Col::zeros(p),
+        })
+    }
+
+    /// Number of parameters `p` the set is defined on.
+    pub fn num_parameters(&self) -> usize {
+        self.gradient.nrows()
+    }
+
+    /// The margin `μ > 0`: `S = {min_k λ_min(B_k(φ)) ≥ μ}`.
+    pub fn margin(&self) -> f64 {
+        self.margin
+    }
+
+    /// The boundary-layer width `ε > 0` of the smooth projection.
+    pub fn boundary_layer(&self) -> f64 {
+        self.boundary_layer
+    }
+
+    /// The certificate's scale: `M(θ;φ) ⪰ scale · min_k λ_min(B_k(φ)) · I`.
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+
+    /// The guaranteed lower bound on `M(θ; φ̂)` over `S`, for every `θ`: `scale · μ`.
+    pub fn inertia_bound(&self) -> f64 {
+        self.scale * self.margin
+    }
+
+    /// Constraint value `h(φ) = min_k λ_min(B_k(φ)) − μ` (φ: p); also stores
+    /// `∇h = (vᵀ A_{k,i} v)_i`, read with [`AdmissibleSet::gradient`].
+    ///
+    /// # Errors
+    /// [`EstimationError::Model`] for a wrong size or non-finite `φ`;
+    /// [`EstimationError::EigenNoConvergence`].
+    pub fn evaluate(&mut self, phi: ColRef<'_, f64>) -> Result<f64, EstimationError> {
+        check_col("phi", phi, self.num_parameters())?;
+        let mut lowest = f64::INFINITY;
+        let mut argmin = 0;
+        for (k, block) in self.blocks.iter_mut().enumerate() {
+            block.value.fill(0.0);
+            for (i, a) in block.coefficients.iter().enumerate() {
+                let weight = phi[i];
+                for c in 0..a.ncols() {
+                    for r in 0..a.nrows() {
+                        block.value[(r, c)] += weight * a[(r, c)];
+                    }
+                }
+            }
+            block
+                .eigen
+                .compute(block.value.as_ref(), "certificate block")?;
+            if block.eigen.min_value() < lowest {
+                lowest = block.eigen.min_value();
+                argmin = k;
+            }
+        }
+        let block = &self.blocks[argmin];
+        let v = block.eigen.min_vector();
+        for (i, a) in block.coefficients.iter().enumerate() {
+            let mut quadratic = 0.0;
+            for c in 0..a.ncols() {
+                for r in 0..a.nrows() {
+                    quadratic += v[r] * a[(r, c)] * v[c];
+                }
+            }
+            self.gradient[i] = quadratic;
+        }
+        Ok(lowest - self.margin)
+    }
+
+    /// `∇h` (p) at the `φ` of the last [`AdmissibleSet::evaluate`].
+    pub fn gradient(&self) -> ColRef<'_, f64> {
+        self.gradient.as_ref()
+    }
+
+    /// Boundary-layer weight `c = clamp(1 − h/ε, 0, 1)`: `0` for `h ≥ ε`, `1` for `h ≤ 0`.
+    pub fn boundary_weight(&self, h: f64) -> f64 {
+        (1.0 - h / self.boundary_layer).clamp(0.0, 1.0)
+    }
+
+    /// Smooth projection of the raw update `d` (p) at constraint value `h`, with
+    /// the gradient of the last [`AdmissibleSet::evaluate`] ([module docs](self)):
+    /// `d ← d − c · Γ∇h (∇hᵀd)/(∇hᵀΓ∇h)` when `c > 0` and `∇hᵀd < 0`.
+    /// `apply_gain` must overwrite its argument `x` with `Γ x`; `gamma_gradient`
+    /// (p) is scratch for `Γ∇h`. Returns the weight applied: `c` if the
+    /// projection acted, `0` otherwise (then `d` is unchanged).
+    ///
+    /// # Errors
+    /// [`EstimationError::OutsideAdmissibleSet`] if `∇hᵀΓ∇h` is not positive
+    /// (impossible for `h > −μ`, so `φ̂` is far outside `S`).
+    pub(crate) fn project(
+        &self,
+        h: f64,
+        mut d: ColMut<'_, f64>,
+        mut gamma_gradient: ColMut<'_, f64>,
+        apply_gain: impl FnOnce(ColMut<'_, f64>),
+    ) -> Result<f64, EstimationError> {
+        let c = self.boundary_weight(h);
+        let grad = self.gradient.as_ref();
+        let outward = dot(grad, d.rb());
+        if c == 0.0 || outward >= 0.0 {
+            return Ok(0.0);
+        }
+        gamma_gradient.copy_from(grad);
+        apply_gain(gamma_gradient.rb_mut());
+        let curvature = dot(grad, gamma_gradient.rb());
+        if curvature.is_nan() || curvature <= 0.0 {
+            return Err(EstimationError::OutsideAdmissibleSet { h });
+        }
+        let step = c * outward / curvature;
+        for i in 0..d.nrows() {
+            d[i] -= step * gamma_gradient[i];
+        }
+        Ok(c)
+    }
+}
+
+/// Checks that a setting is finite and `> 0`.
+pub(crate) fn positive(what: &'static str, value: f64) -> Result<(), EstimationError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(EstimationError::InvalidSetting {
+            what,
+            value,
+            why: "must be finite and > 0",
+        })
+    }
+}
+
+/// `aᵀ b` by a plain loop (p is small; faer's fixed per-call cost would dominate).
+fn dot(a: ColRef<'_, f64>, b: ColRef<'_, f64>) -> f64 {
+    (0..a.nrows()).map(|i| a[i] * b[i]).sum()
+}
