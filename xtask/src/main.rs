@@ -1,2 +1,3 @@
 //! Project tasks.
+mod figures;
 fn main() {}
