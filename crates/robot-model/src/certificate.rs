@@ -18,3 +18,30 @@ pub struct InertiaCertificate {
     /// The factor `scale > 0` in `M(θ;φ) ⪰ scale · min_k λ_min(B_k(φ)) · I`.
     pub scale: f64,
 }
+
+impl InertiaCertificate {
+    /// A one-block certificate `B(φ) = K₀(φ)` (n×n, linear in `φ ∈ Rᵖ`) from a
+    /// function that writes `K₀(φ)` into a zeroed matrix; the coefficient of
+    /// `φᵢ` is `K₀(eᵢ)`.
+    pub(crate) fn single_block(
+        n: usize,
+        p: usize,
+        scale: f64,
+        mut k0: impl FnMut(&[f64], faer::MatMut<'_, f64>),
+    ) -> Self {
+        let mut unit = vec![0.0; p];
+        let block = (0..p)
+            .map(|i| {
+                unit[i] = 1.0;
+                let mut a = Mat::<f64>::zeros(n, n);
+                k0(&unit, a.as_mut());
+                unit[i] = 0.0;
+                a
+            })
+            .collect();
+        Self {
+            blocks: vec![block],
+            scale,
+        }
+    }
+}

@@ -12,13 +12,63 @@
 //! `Y_Ṁ(θ, θ̇, v)` and, for any `φ`, `M(θ;φ)`, `N(θ,θ̇;φ)` and `Ṁ(θ,θ̇;φ)`.
 //! Evaluations write into caller-owned outputs through a preallocated
 //! workspace and never allocate.
+//!
+//! Models:
+//! - [`PaperArm`]: the paper's 3-link arm, eq. (68) as printed with ERRATA E1
+//!   corrected, 9 parameters in the paper's order;
+//! - [`PlanarArm`]: any planar arm of `n ≥ 2` revolute joints from physical
+//!   [`PlanarLink`]s, horizontal or vertical, in closed form with minimal
+//!   parameters.
+//!
+//! Both give an [`InertiaCertificate`]: a linear matrix inequality in `φ` that
+//! keeps `M(θ;φ)` positive definite for every `θ` (the paper's Remark 4).
+//!
+//! # Example
+//! Build the paper's arm, evaluate `M` and the regressor, and check eq. (3),
+//! `Y(θ,θ̇,θ̈) φ = M(θ) θ̈ + N(θ,θ̇)`:
+//!
+//! ```
+//! use faer::{Col, Mat};
+//! use selfmotion_model::{Dynamics, PaperArm};
+//!
+//! let arm = PaperArm;
+//! let mut ws = arm.workspace();
+//! let (n, p) = (arm.dof(), arm.num_parameters());
+//! let phi = PaperArm::printed_parameters();
+//! let theta = Col::from_fn(n, |i| [0.5, 0.5, 3.3][i]);
+//! let dtheta = Col::from_fn(n, |i| [0.1, -0.2, 0.3][i]);
+//! let ddtheta = Col::from_fn(n, |i| [1.0, 0.5, -2.0][i]);
+//!
+//! let mut m = Mat::<f64>::zeros(n, n);
+//! let mut nl = Col::<f64>::zeros(n);
+//! arm.inertia(&mut ws, theta.as_ref(), phi.as_ref(), m.as_mut())?;
+//! arm.nonlinear(&mut ws, theta.as_ref(), dtheta.as_ref(), phi.as_ref(), nl.as_mut())?;
+//!
+//! // Y = Y_M(θ, θ̈) + Y_N(θ, θ̇)
+//! let mut y_m = Mat::<f64>::zeros(n, p);
+//! let mut y_n = Mat::<f64>::zeros(n, p);
+//! arm.inertia_regressor(&mut ws, theta.as_ref(), ddtheta.as_ref(), y_m.as_mut())?;
+//! arm.nonlinear_regressor(&mut ws, theta.as_ref(), dtheta.as_ref(), y_n.as_mut())?;
+//!
+//! let lhs = (&y_m + &y_n) * &phi;
+//! let rhs = &m * &ddtheta + &nl;
+//! for i in 0..n {
+//!     assert!((lhs[i] - rhs[i]).abs() < 1e-12);
+//! }
+//! # Ok::<(), selfmotion_model::ModelError>(())
+//! ```
 #![allow(non_snake_case)]
 
+mod absolute_angles;
 mod certificate;
 pub mod check;
 mod dynamics;
 mod error;
+mod paper_arm;
+mod planar_arm;
 
 pub use certificate::InertiaCertificate;
 pub use dynamics::Dynamics;
 pub use error::ModelError;
+pub use paper_arm::PaperArm;
+pub use planar_arm::{PlanarArm, PlanarArmWorkspace, PlanarLink, Plane};
