@@ -23,7 +23,11 @@ pub fn check_col(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(
     for i in 0..len {
         let value = v[i];
         if !value.is_finite() {
-            return Err(ModelError::NonFinite { what, index: i, value });
+            return Err(ModelError::NonFinite {
+                what,
+                index: i,
+                value,
+            });
         }
     }
     Ok(())
@@ -44,7 +48,11 @@ pub fn check_mat(
         for i in 0..rows {
             let value = m[(i, j)];
             if !value.is_finite() {
-                return Err(ModelError::NonFinite { what, index: j * rows + i, value });
+                return Err(ModelError::NonFinite {
+                    what,
+                    index: j * rows + i,
+                    value,
+                });
             }
         }
     }
