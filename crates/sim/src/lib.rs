@@ -1,1 +1,59 @@
-//! placeholder
+//! Simulation layer of selfmotion: ODE integrators and
+//! (to come) the closed loop of plant and controller of Tatlicioglu et al. (2009).
+//!
+//! # Integration
+//! An [`OdeSystem`] is `ẏ = f(t, y)` on one flat `&[f64]` state. An
+//! [`Integrator`] ([`Dopri5`], adaptive Dormand–Prince 5(4) with dense output,
+//! or [`Rk4`], fixed-step classic Runge–Kutta) integrates it from `t0` to `t1`
+//! and passes samples `(t, y)` to a callback, on a fixed grid `t0 + kΔ`
+//! ([`Output::Grid`]) or at every step ([`Output::Steps`]). The callback can
+//! stop the run ([`Control::Stop`]). Nothing is allocated after the integrator
+//! is built. Failures ([`SimError`]) carry the time at which they happened.
+//!
+//! # Example
+//! A harmonic oscillator `q̈ = −q`, `y = [q, q̇]`, from `y(0) = [1, 0]`,
+//! sampled every 0.1 s; the exact solution is `q = cos t`.
+//! ```
+//! use std::convert::Infallible;
+//! use selfmotion_sim::{Control, Dopri5, Dopri5Options, Integrator, OdeSystem, Output};
+//!
+//! struct Oscillator;
+//! impl OdeSystem for Oscillator {
+//!     type Error = Infallible;
+//!     fn dim(&self) -> usize {
+//!         2
+//!     }
+//!     fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), Infallible> {
+//!         dy[0] = y[1];
+//!         dy[1] = -y[0];
+//!         Ok(())
+//!     }
+//! }
+//!
+//! let options = Dopri5Options { rtol: 1e-9, atol: 1e-12, ..Default::default() };
+//! let mut solver = Dopri5::new(2, options)?;
+//! let mut samples = Vec::new();
+//! let outcome = solver
+//!     .integrate(&mut Oscillator, 0.0, &[1.0, 0.0], 2.0, Output::Grid { dt: 0.1 }, |t, y| {
+//!         samples.push((t, y[0]));
+//!         Ok(Control::Continue)
+//!     })
+//!     .expect("an oscillator integrates");
+//! assert_eq!(samples.len(), 21);
+//! for (k, &(t, q)) in samples.iter().enumerate() {
+//!     assert_eq!(t, k as f64 * 0.1); // exactly on the grid
+//!     assert!((q - t.cos()).abs() < 1e-8);
+//! }
+//! assert_eq!(outcome.t, 2.0);
+//! # Ok::<(), selfmotion_sim::SimError>(())
+//! ```
+
+pub mod error;
+pub mod feasibility;
+pub mod ode;
+
+pub use error::SimError;
+pub use ode::{
+    Control, Dopri5, Dopri5Options, Integrator, OdeSystem, Outcome, Output, Rk4, Stats,
+    StepController,
+};
