@@ -1,4 +1,4 @@
-//! Simulation layer of selfmotion: ODE integrators and
+//! Simulation layer of selfmotion: ODE integrators, desired trajectories and
 //! (to come) the closed loop of plant and controller of Tatlicioglu et al. (2009).
 //!
 //! # Integration
@@ -9,6 +9,11 @@
 //! ([`Output::Grid`]) or at every step ([`Output::Steps`]). The callback can
 //! stop the run ([`Control::Stop`]). Nothing is allocated after the integrator
 //! is built. Failures ([`SimError`]) carry the time at which they happened.
+//!
+//! # Trajectories
+//! A [`Trajectory`] gives `x_d(t)`, `ẋ_d(t)`, `ẍ_d(t)`: [`PaperTrajectory`]
+//! (section 7, `ẋ_d = 0.05 [−sin(0.1t), cos(0.2t)]` in closed form),
+//! [`SumOfSines`] and [`CubicSpline`].
 //!
 //! # Example
 //! A harmonic oscillator `q̈ = −q`, `y = [q, q̇]`, from `y(0) = [1, 0]`,
@@ -51,9 +56,11 @@
 pub mod error;
 pub mod feasibility;
 pub mod ode;
+pub mod trajectory;
 
 pub use error::SimError;
 pub use ode::{
     Control, Dopri5, Dopri5Options, Integrator, OdeSystem, Outcome, Output, Rk4, Stats,
     StepController,
 };
+pub use trajectory::{CubicSpline, PaperTrajectory, SineTerm, SplineEnds, SumOfSines, Trajectory};
