@@ -33,8 +33,8 @@ use selfmotion_model::check::{check_col, check_shape};
 const MAX_TASK_DIM: usize = 6;
 
 /// Manipulability sub-task `β(θ) = det(J(θ) J(θ)ᵀ)` (the square of
-/// Yoshikawa's measure; units of J squared, m (for positions) to the power 2m),
-/// with exact gradient and Hessian from the task map's derivatives.
+/// Yoshikawa's measure; for a position task of dimension m, in m^(2m)), with
+/// exact gradient and Hessian from the task map's derivatives.
 #[derive(Debug, Clone)]
 pub struct Manipulability<T: TaskMap> {
     map: T,
