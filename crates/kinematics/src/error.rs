@@ -22,6 +22,9 @@ pub enum KinematicsError {
     /// The singularity bound `δ` must be finite and positive.
     #[error("the singularity bound delta must be finite and > 0, got {0}")]
     InvalidBound(f64),
+    /// A task needs at least one coordinate (`m ≥ 1`).
+    #[error("a task needs at least one coordinate, got m = 0")]
+    EmptyTask,
     /// A task map needs more joints than task coordinates (`n > m`).
     #[error("a redundant task needs n > m, got n = {n}, m = {m}")]
     NotRedundant {
