@@ -1,0 +1,246 @@
+//! Misuse and edge cases: constructor errors, wrong sizes, non-finite
+//! entries, a bad bound `δ`, and the singular Jacobian of a stretched arm.
+#![allow(non_snake_case)]
+
+mod common;
+
+use common::{PAPER_LENGTHS, jacobian, jacobian_rate};
+use faer::{Col, Mat};
+use selfmotion_kinematics::{KinematicsError, PlanarTask, PlanarTaskMap, Redundancy, TaskMap};
+use selfmotion_model::ModelError;
+
+fn paper_arm() -> PlanarTaskMap {
+    PlanarTaskMap::new(&PAPER_LENGTHS, PlanarTask::Position).unwrap()
+}
+
+#[test]
+fn task_map_needs_more_joints_than_coordinates() {
+    assert_eq!(
+        PlanarTaskMap::new(&[0.4, 0.3], PlanarTask::Position),
+        Err(KinematicsError::NotRedundant { n: 2, m: 2 })
+    );
+    assert_eq!(
+        PlanarTaskMap::new(&PAPER_LENGTHS, PlanarTask::PositionAndOrientation),
+        Err(KinematicsError::NotRedundant { n: 3, m: 3 })
+    );
+    assert!(PlanarTaskMap::new(&[0.4, 0.3, 0.2, 0.1], PlanarTask::PositionAndOrientation).is_ok());
+}
+
+#[test]
+fn task_map_rejects_non_physical_lengths() {
+    for bad in [0.0, -0.3, f64::NAN, f64::INFINITY] {
+        match PlanarTaskMap::new(&[0.4, bad, 0.3], PlanarTask::Position) {
+            Err(KinematicsError::Argument(ModelError::NonPhysical {
+                link: 1,
+                what: "length",
+                value,
+                ..
+            })) => {
+                assert!(value == bad || (value.is_nan() && bad.is_nan()));
+            }
+            other => panic!("length {bad}: expected NonPhysical, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn task_map_rejects_bad_arguments() {
+    let map = paper_arm();
+    let mut ws = map.workspace();
+    let mut J = Mat::zeros(2, 3);
+    let short = Col::<f64>::zeros(2);
+    let theta = Col::<f64>::from_fn(3, |i| 0.3 * i as f64);
+    let mut nan = theta.clone();
+    nan[1] = f64::NAN;
+    let dimension = |r: Result<(), KinematicsError>| {
+        matches!(
+            r,
+            Err(KinematicsError::Argument(ModelError::Dimension { .. }))
+        )
+    };
+    assert!(dimension(map.jacobian(&mut ws, short.as_ref(), J.as_mut())));
+    assert!(dimension(map.jacobian(
+        &mut ws,
+        theta.as_ref(),
+        Mat::zeros(3, 3).as_mut()
+    )));
+    assert!(dimension(map.position(
+        &mut ws,
+        theta.as_ref(),
+        Col::zeros(3).as_mut()
+    )));
+    assert!(dimension(map.jacobian_rate(
+        &mut ws,
+        theta.as_ref(),
+        short.as_ref(),
+        J.as_mut()
+    )));
+    assert!(dimension(map.jacobian_second_rate(
+        &mut ws,
+        theta.as_ref(),
+        theta.as_ref(),
+        short.as_ref(),
+        J.as_mut()
+    )));
+    let other = PlanarTaskMap::new(&[1.0; 5], PlanarTask::Position).unwrap();
+    assert!(dimension(map.jacobian(
+        &mut other.workspace(),
+        theta.as_ref(),
+        J.as_mut()
+    )));
+    assert!(matches!(
+        map.jacobian_rate(&mut ws, theta.as_ref(), nan.as_ref(), J.as_mut()),
+        Err(KinematicsError::Argument(ModelError::NonFinite {
+            what: "dtheta",
+            index: 1,
+            ..
+        }))
+    ));
+    assert!(matches!(
+        map.jacobian(&mut ws, nan.as_ref(), J.as_mut()),
+        Err(KinematicsError::Argument(ModelError::NonFinite {
+            what: "theta",
+            index: 1,
+            ..
+        }))
+    ));
+}
+
+#[test]
+fn redundancy_needs_a_redundant_task() {
+    assert_eq!(
+        Redundancy::new(3, 3).err(),
+        Some(KinematicsError::NotRedundant { n: 3, m: 3 })
+    );
+    assert_eq!(
+        Redundancy::new(2, 3).err(),
+        Some(KinematicsError::NotRedundant { n: 2, m: 3 })
+    );
+    assert_eq!(
+        Redundancy::new(3, 0).err(),
+        Some(KinematicsError::EmptyTask)
+    );
+}
+
+#[test]
+fn redundancy_rejects_bad_arguments() {
+    let map = paper_arm();
+    let theta = Col::from_fn(3, |i| 0.5 + 0.4 * i as f64);
+    let (J, Jdot) = (
+        jacobian(&map, &theta),
+        jacobian_rate(&map, &theta, &Col::from_fn(3, |_| 0.2)),
+    );
+    let mut r = Redundancy::new(3, 2).unwrap();
+    for delta in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        match r.update(J.as_ref(), Jdot.as_ref(), delta) {
+            Err(KinematicsError::InvalidBound(d)) => {
+                assert!(d == delta || (d.is_nan() && delta.is_nan()))
+            }
+            other => panic!("delta {delta}: expected InvalidBound, got {other:?}"),
+        }
+    }
+    assert!(matches!(
+        r.update(Mat::zeros(2, 4).as_ref(), Jdot.as_ref(), 1e-3),
+        Err(KinematicsError::Argument(ModelError::Dimension {
+            what: "J",
+            ..
+        }))
+    ));
+    assert!(matches!(
+        r.update(J.as_ref(), Mat::zeros(3, 3).as_ref(), 1e-3),
+        Err(KinematicsError::Argument(ModelError::Dimension {
+            what: "Jdot",
+            ..
+        }))
+    ));
+    let mut bad = Jdot.clone();
+    bad[(1, 2)] = f64::NAN;
+    assert!(matches!(
+        r.update(J.as_ref(), bad.as_ref(), 1e-3),
+        Err(KinematicsError::Argument(ModelError::NonFinite {
+            what: "Jdot",
+            index: 5,
+            ..
+        }))
+    ));
+}
+
+/// The stretched paper arm (θ = 0) has rank-1 `J`: `update` refuses it with
+/// `Singular` naming `σ_min ≈ 0` and `δ`, and keeps its previous results.
+#[test]
+fn stretched_arm_is_singular() {
+    let map = paper_arm();
+    let mut r = Redundancy::new(3, 2).unwrap();
+    let good = Col::from_fn(3, |i| 0.5 + 0.4 * i as f64);
+    let rate = Col::from_fn(3, |_| 0.2);
+    r.update(
+        jacobian(&map, &good).as_ref(),
+        jacobian_rate(&map, &good, &rate).as_ref(),
+        1e-3,
+    )
+    .unwrap();
+    let before = r.pseudo_inverse().to_owned();
+    let stretched = Col::<f64>::zeros(3);
+    let delta = 1e-3;
+    let err = r
+        .update(
+            jacobian(&map, &stretched).as_ref(),
+            jacobian_rate(&map, &stretched, &rate).as_ref(),
+            delta,
+        )
+        .unwrap_err();
+    match err {
+        KinematicsError::Singular {
+            sigma_min,
+            delta: d,
+        } => {
+            assert!(sigma_min < 1e-7, "sigma_min = {sigma_min}");
+            assert_eq!(d, delta);
+        }
+        other => panic!("expected Singular, got {other:?}"),
+    }
+    assert!(err.to_string().contains("1e-3"), "{err}");
+    assert_eq!(r.pseudo_inverse().to_owned(), before);
+    assert_eq!(r.jacobian().to_owned(), jacobian(&map, &good));
+}
+
+/// Near the stretched arm `σ_min` is small but not zero: `Singular` reports
+/// the true `σ_min` (faer's SVD) once `δ` exceeds it, and `update` succeeds
+/// with that `σ_min` once `δ` is below it.
+#[test]
+fn near_singular_bound_is_sharp() {
+    let map = paper_arm();
+    let theta = Col::from_fn(3, |i| if i == 1 { 1e-3 } else { 0.0 });
+    let J = jacobian(&map, &theta);
+    let sigma = *J.singular_values().unwrap().last().unwrap();
+    assert!(sigma > 1e-5 && sigma < 1e-3, "sigma = {sigma}");
+    let Jdot = Mat::zeros(2, 3);
+    let mut r = Redundancy::new(3, 2).unwrap();
+    match r.update(J.as_ref(), Jdot.as_ref(), 1.01 * sigma) {
+        Err(KinematicsError::Singular { sigma_min, .. }) => {
+            assert!(
+                (sigma_min - sigma).abs() <= 1e-9 * sigma,
+                "{sigma_min} vs {sigma}"
+            )
+        }
+        other => panic!("expected Singular, got {other:?}"),
+    }
+    r.update(J.as_ref(), Jdot.as_ref(), 0.99 * sigma).unwrap();
+    assert!((r.sigma_min() - sigma).abs() <= 1e-9 * sigma);
+}
+
+/// Before any update the outputs are those of `J = [I_m 0]`, `J̇ = 0`.
+#[test]
+fn fresh_redundancy_holds_a_coordinate_selector() {
+    let r = Redundancy::new(4, 2).unwrap();
+    let selector = Mat::from_fn(2, 4, |i, j| if i == j { 1.0 } else { 0.0 });
+    assert_eq!(r.jacobian().to_owned(), selector);
+    assert_eq!(
+        r.pseudo_inverse().to_owned(),
+        selector.transpose().to_owned()
+    );
+    let projector = Mat::from_fn(4, 4, |i, j| if i == j && i >= 2 { 1.0 } else { 0.0 });
+    assert_eq!(r.null_space_projector().to_owned(), projector);
+    assert_eq!(r.j_phi().to_owned(), Mat::zeros(4, 4));
+    assert_eq!(r.sigma_min(), 1.0);
+}
