@@ -53,14 +53,21 @@
 //! # Ok::<(), selfmotion_sim::SimError>(())
 //! ```
 
+pub mod closed_loop;
 pub mod error;
 pub mod feasibility;
 pub mod ode;
+pub mod paper;
+pub mod record;
+pub mod run;
 pub mod trajectory;
 
+pub use closed_loop::{ClosedLoop, LoopError, LoopLayout};
 pub use error::SimError;
 pub use ode::{
     Control, Dopri5, Dopri5Options, Integrator, OdeSystem, Outcome, Output, Rk4, Stats,
     StepController,
 };
+pub use record::{Table, column_names};
+pub use run::{Recording, simulate};
 pub use trajectory::{CubicSpline, PaperTrajectory, SineTerm, SplineEnds, SumOfSines, Trajectory};

@@ -1,0 +1,275 @@
+//! The closed loop: a plant with the true parameters, driven by the
+//! controller, on one flat state for the integrators.
+
+use crate::{OdeSystem, Trajectory};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt;
+use faer::{Col, ColRef, Mat, Par};
+use selfmotion_control::{ControlError, Controller, Reference, SubTask};
+use selfmotion_kinematics::TaskMap;
+use selfmotion_model::check::{check_col, check_mat};
+use selfmotion_model::{Dynamics, ModelError};
+use std::ops::Range;
+use thiserror::Error;
+
+/// Why the closed loop's right-hand side could not be evaluated.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum LoopError {
+    /// The controller failed (singular `J`, `M̂` not invertible, …).
+    #[error("controller: {0}")]
+    Control(#[from] ControlError),
+    /// The plant model failed (bad sizes, non-finite state).
+    #[error("plant: {0}")]
+    Plant(#[from] ModelError),
+    /// The plant's inertia matrix `M(θ; φ)` is not positive definite.
+    #[error("plant inertia M(theta; phi) is not positive definite")]
+    PlantInertia,
+    /// The trajectory and the task map disagree on the task dimension.
+    #[error("trajectory has {trajectory} coordinates, the task map {task}")]
+    TaskDimension {
+        /// The trajectory's dimension.
+        trajectory: usize,
+        /// The task map's `m`.
+        task: usize,
+    },
+}
+
+/// Where each part of the closed loop's state lies:
+/// `[θ (n), θ̇ (n), controller state, ∫₀ᵗ zᵀz dt (1)]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LoopLayout {
+    n: usize,
+    controller: usize,
+}
+
+impl LoopLayout {
+    /// Joint positions `θ` (rad).
+    pub fn theta(&self) -> Range<usize> {
+        0..self.n
+    }
+    /// Joint rates `θ̇` (rad/s).
+    pub fn dtheta(&self) -> Range<usize> {
+        self.n..2 * self.n
+    }
+    /// The controller's state (its own layout: `Controller::layout`).
+    pub fn controller(&self) -> Range<usize> {
+        2 * self.n..2 * self.n + self.controller
+    }
+    /// Index of `∫ zᵀz`, integrated as a state for the identity (C3).
+    pub fn int_zz(&self) -> usize {
+        2 * self.n + self.controller
+    }
+    /// Total state length.
+    pub fn dim(&self) -> usize {
+        2 * self.n + self.controller + 1
+    }
+}
+
+/// The closed loop of section 7: plant `M(θ;φ)θ̈ + N(θ,θ̇;φ) = τ` with the true
+/// `φ`, the controller's torque `τ`, the desired trajectory, and `∫zᵀz`.
+///
+/// Each right-hand-side evaluation calls [`Controller::step`] once, then solves
+/// the plant's `M θ̈ = τ − N` through a Cholesky factor. Nothing allocates after
+/// [`ClosedLoop::new`].
+pub struct ClosedLoop<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> {
+    plant: P,
+    plant_ws: P::Workspace,
+    phi: Col<f64>,
+    truth: Col<f64>,
+    controller: Controller<D, T, S>,
+    trajectory: R,
+    layout: LoopLayout,
+    mass: Mat<f64>,
+    accel: Col<f64>,
+    bias: Col<f64>,
+    x_d: Vec<f64>,
+    dx_d: Vec<f64>,
+    ddx_d: Vec<f64>,
+    llt_buf: MemBuffer,
+}
+
+impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop<P, D, T, S, R> {
+    /// Builds the loop: `plant` with its true parameters `phi` (in the
+    /// plant's parameterization), the `controller` and the desired
+    /// `trajectory` (its dimension must be the task map's `m`).
+    ///
+    /// `truth` is the same robot's true parameter vector in the controller
+    /// model's parameterization; it is read only by the diagnostics
+    /// ([`ClosedLoop::sample_row`]: `‖τ_f − Y_f φ‖`, `V1`), never by the
+    /// controller. The plant and the controller may be different models of
+    /// the same robot (for example the general planar arm driving a
+    /// controller built on the paper's printed model).
+    ///
+    /// # Errors
+    /// Mismatched dimensions; non-finite `phi` or `truth`.
+    pub fn new(
+        plant: P,
+        phi: ColRef<'_, f64>,
+        controller: Controller<D, T, S>,
+        truth: ColRef<'_, f64>,
+        trajectory: R,
+    ) -> Result<Self, LoopError> {
+        let n = controller.dof();
+        selfmotion_model::check::check_shape("plant joints", plant.dof(), 1, n, 1)?;
+        check_col("phi", phi, plant.num_parameters())?;
+        check_col("truth", truth, controller.num_parameters())?;
+        let m = controller.task_dim();
+        if trajectory.dim() != m {
+            return Err(LoopError::TaskDimension {
+                trajectory: trajectory.dim(),
+                task: m,
+            });
+        }
+        let layout = LoopLayout {
+            n,
+            controller: controller.layout().dim(),
+        };
+        let llt_req =
+            llt::factor::cholesky_in_place_scratch::<f64>(n, Par::Seq, Default::default());
+        Ok(Self {
+            plant_ws: plant.workspace(),
+            plant,
+            phi: phi.to_owned(),
+            truth: truth.to_owned(),
+            controller,
+            trajectory,
+            layout,
+            mass: Mat::zeros(n, n),
+            accel: Col::zeros(n),
+            bias: Col::zeros(n),
+            x_d: vec![0.0; m],
+            dx_d: vec![0.0; m],
+            ddx_d: vec![0.0; m],
+            llt_buf: MemBuffer::new(llt_req),
+        })
+    }
+
+    /// The state layout.
+    pub fn layout(&self) -> LoopLayout {
+        self.layout
+    }
+
+    /// The controller, with the diagnostics of the last evaluation.
+    pub fn controller(&self) -> &Controller<D, T, S> {
+        &self.controller
+    }
+
+    /// The plant's true parameters `φ` (plant parameterization).
+    pub fn plant_parameters(&self) -> ColRef<'_, f64> {
+        self.phi.as_ref()
+    }
+
+    /// The true parameters in the controller's parameterization (diagnostics only).
+    pub fn true_parameters(&self) -> ColRef<'_, f64> {
+        self.truth.as_ref()
+    }
+
+    /// The desired trajectory.
+    pub fn trajectory(&self) -> &R {
+        &self.trajectory
+    }
+
+    /// The desired position `x_d` of the last evaluation.
+    pub fn desired_position(&self) -> &[f64] {
+        &self.x_d
+    }
+
+    /// The plant's acceleration `θ̈` of the last evaluation (rad/s²).
+    pub fn acceleration(&self) -> ColRef<'_, f64> {
+        self.accel.as_ref()
+    }
+
+    /// The initial state: the plant at `θ0`, `θ̇0`, the controller from `φ̂0`,
+    /// `Γ0` (see [`Controller::initial_state`]), `∫zᵀz = 0`.
+    ///
+    /// # Errors
+    /// Bad sizes, `Γ0` not SPD, `φ̂0` outside the admissible set.
+    pub fn initial_state(
+        &mut self,
+        theta0: ColRef<'_, f64>,
+        dtheta0: ColRef<'_, f64>,
+        phi_hat0: ColRef<'_, f64>,
+        gamma0: faer::MatRef<'_, f64>,
+    ) -> Result<Vec<f64>, LoopError> {
+        let l = self.layout;
+        check_col("theta0", theta0, l.n)?;
+        check_col("dtheta0", dtheta0, l.n)?;
+        check_mat("gamma0", gamma0, phi_hat0.nrows(), phi_hat0.nrows())?;
+        let mut y = vec![0.0; l.dim()];
+        for i in 0..l.n {
+            y[i] = theta0[i];
+            y[l.n + i] = dtheta0[i];
+        }
+        self.controller
+            .initial_state(theta0, dtheta0, phi_hat0, gamma0, &mut y[l.controller()])?;
+        Ok(y)
+    }
+}
+
+impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> OdeSystem
+    for ClosedLoop<P, D, T, S, R>
+{
+    type Error = LoopError;
+
+    fn dim(&self) -> usize {
+        self.layout.dim()
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), LoopError> {
+        let l = self.layout;
+        let theta = ColRef::from_slice(&y[l.theta()]);
+        let dtheta = ColRef::from_slice(&y[l.dtheta()]);
+        self.trajectory
+            .evaluate(t, &mut self.x_d, &mut self.dx_d, &mut self.ddx_d);
+        let reference = Reference {
+            position: ColRef::from_slice(&self.x_d),
+            velocity: ColRef::from_slice(&self.dx_d),
+            acceleration: ColRef::from_slice(&self.ddx_d),
+        };
+        let (head, tail) = dy.split_at_mut(l.controller().start);
+        let (dcontroller, dint) = tail.split_at_mut(l.controller);
+        self.controller
+            .step(theta, dtheta, reference, &y[l.controller()], dcontroller)?;
+
+        // Plant, eq. (1) with the true φ: M θ̈ = τ − N.
+        self.plant.inertia(
+            &mut self.plant_ws,
+            theta,
+            self.phi.as_ref(),
+            self.mass.as_mut(),
+        )?;
+        self.plant.nonlinear(
+            &mut self.plant_ws,
+            theta,
+            dtheta,
+            self.phi.as_ref(),
+            self.bias.as_mut(),
+        )?;
+        let tau = self.controller.torque();
+        for i in 0..l.n {
+            self.accel[i] = tau[i] - self.bias[i];
+        }
+        llt::factor::cholesky_in_place(
+            self.mass.as_mut(),
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut self.llt_buf),
+            Default::default(),
+        )
+        .map_err(|_| LoopError::PlantInertia)?;
+        llt::solve::solve_in_place(
+            self.mass.as_ref(),
+            self.accel.as_mut().as_mat_mut(),
+            Par::Seq,
+            MemStack::new(&mut self.llt_buf),
+        );
+        for i in 0..l.n {
+            head[i] = dtheta[i];
+            head[l.n + i] = self.accel[i];
+        }
+        let z = &self.controller.diagnostics().z;
+        dint[0] = (0..l.n).map(|i| z[i] * z[i]).sum();
+        Ok(())
+    }
+}

@@ -1,0 +1,152 @@
+//! The paper's simulation (section 7) as a ready closed loop, with the
+//! departures of the reproduction protocol made explicit and selectable.
+
+use crate::closed_loop::{ClosedLoop, LoopError};
+use crate::{PaperTrajectory, SimError};
+use faer::{Col, Mat};
+use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits};
+use selfmotion_estimation::{AdmissibleSet, Update};
+use selfmotion_kinematics::{PlanarTask, PlanarTaskMap, TaskMap};
+use selfmotion_model::PaperArm;
+
+/// θ(t0) of section 7 (rad); joints 1 and 2 start on their lower limits (ERRATA E7).
+pub const THETA0: [f64; 3] = [0.5, 0.5, 3.3];
+/// Lower joint limits of section 7 (rad).
+pub const LIMITS_MIN: [f64; 3] = [0.5, 0.5, 0.1];
+/// Upper joint limits of section 7 (rad).
+pub const LIMITS_MAX: [f64; 3] = [2.0, 2.0, 6.0];
+
+/// The initial parameter estimate φ̂(t0).
+#[derive(Debug, Clone, PartialEq)]
+pub enum InitialEstimate {
+    /// `φ̂(t0) = f · φ` for a factor `f` (the protocol's default is ½: every
+    /// parameter underestimated by half). The paper's `φ̂(t0) = 0` makes `M̂`
+    /// singular (ERRATA E3) and is rejected by the admissible set.
+    Fraction(f64),
+    /// Exactly these values (p of them).
+    Values(Vec<f64>),
+}
+
+/// The choices of a run of the paper's simulation. [`Default`] is the
+/// reproduction protocol of the project (DESIGN.md): the paper's gains,
+/// `Γ(t0) = I₉`, θ̇(t0) = 0, φ̂(t0) = ½φ, least squares, projection margin
+/// μ = 0.001 and boundary layer ε = 0.001.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PaperOptions {
+    /// Gains (the paper's: [`Gains::paper`]; k_s = 0 for the second run).
+    pub gains: Gains,
+    /// Initial joint rates θ̇(t0) (rad/s); the paper's are zero.
+    pub dtheta0: [f64; 3],
+    /// Initial estimate.
+    pub initial_estimate: InitialEstimate,
+    /// `Γ(t0) = gamma0 · I₉` (the paper: 1).
+    pub gamma0: f64,
+    /// Update law (the paper: least squares).
+    pub update: Update,
+    /// Margin μ of the admissible set (kg·m²): `λ_min(K₀(φ̂)) ≥ μ`.
+    pub margin: f64,
+    /// Boundary layer ε of the projection (kg·m²).
+    pub boundary_layer: f64,
+}
+
+impl Default for PaperOptions {
+    fn default() -> Self {
+        Self {
+            gains: Gains::paper(),
+            dtheta0: [0.0; 3],
+            initial_estimate: InitialEstimate::Fraction(0.5),
+            gamma0: 1.0,
+            update: Update::LeastSquares,
+            margin: 1e-3,
+            boundary_layer: 1e-3,
+        }
+    }
+}
+
+/// The paper's closed loop: plant and controller model both eq. (68) with
+/// ERRATA E1, the tip-position task (m = 2), joint-limit avoidance (66), the
+/// trajectory of section 7 from `x_d(t0) = x(θ(t0))` (ERRATA E7).
+pub type PaperLoop = ClosedLoop<PaperArm, PaperArm, PlanarTaskMap, JointLimits, PaperTrajectory>;
+
+/// Errors of building the paper's loop.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// A part of the loop rejected its inputs.
+    #[error(transparent)]
+    Loop(#[from] LoopError),
+    /// The trajectory rejected its inputs.
+    #[error(transparent)]
+    Trajectory(#[from] SimError),
+    /// An explicit initial estimate has the wrong length.
+    #[error("initial estimate needs {expected} values, got {got}")]
+    EstimateLength {
+        /// p.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+}
+
+/// The true parameters of the paper's arm in the paper's order, built from
+/// its physical data (ERRATA E1: the printed φ to its rounding).
+pub fn true_parameters() -> Col<f64> {
+    PaperArm::parameters_from_links(&PaperArm::links())
+}
+
+/// Builds the paper's closed loop and its initial state at t0 = 0.
+///
+/// # Errors
+/// Invalid options (gains, an estimate outside the admissible set, a bad
+/// `Γ(t0)` scale), reported by the layer that rejects them.
+pub fn paper_loop(options: &PaperOptions) -> Result<(PaperLoop, Vec<f64>), ScenarioError> {
+    let arm = PaperArm;
+    let phi = true_parameters();
+    let task = PlanarTaskMap::new(&PaperArm::LINK_LENGTHS, PlanarTask::Position)
+        .map_err(|e| LoopError::Control(e.into()))?;
+    let limits = JointLimits::new(&LIMITS_MIN, &LIMITS_MAX).map_err(LoopError::Control)?;
+    let set = AdmissibleSet::new(
+        arm.inertia_certificate(),
+        options.margin,
+        options.boundary_layer,
+    )
+    .map_err(|e| LoopError::Control(e.into()))?;
+    let controller = Controller::new(
+        arm,
+        task.clone(),
+        limits,
+        options.gains,
+        set,
+        EstimatorChoice {
+            update: options.update,
+        },
+    )
+    .map_err(LoopError::Control)?;
+    let p = PaperArm::NUM_PARAMETERS;
+    let phi_hat0 = match &options.initial_estimate {
+        InitialEstimate::Fraction(f) => Col::from_fn(p, |i| f * phi[i]),
+        InitialEstimate::Values(v) if v.len() == p => Col::from_fn(p, |i| v[i]),
+        InitialEstimate::Values(v) => {
+            return Err(ScenarioError::EstimateLength {
+                expected: p,
+                got: v.len(),
+            });
+        }
+    };
+    let theta0 = Col::from_fn(3, |i| THETA0[i]);
+    let dtheta0 = Col::from_fn(3, |i| options.dtheta0[i]);
+    let mut x0 = Col::zeros(2);
+    let mut ws = task.workspace();
+    task.position(&mut ws, theta0.as_ref(), x0.as_mut())
+        .map_err(|e| LoopError::Control(e.into()))?;
+    let trajectory = PaperTrajectory::new(0.0, [x0[0], x0[1]])?;
+    let mut closed_loop = ClosedLoop::new(arm, phi.as_ref(), controller, phi.as_ref(), trajectory)?;
+    let gamma0 = Mat::from_fn(p, p, |i, j| if i == j { options.gamma0 } else { 0.0 });
+    let y0 = closed_loop.initial_state(
+        theta0.as_ref(),
+        dtheta0.as_ref(),
+        phi_hat0.as_ref(),
+        gamma0.as_ref(),
+    )?;
+    Ok((closed_loop, y0))
+}

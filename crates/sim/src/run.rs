@@ -1,0 +1,99 @@
+//! Running a closed loop to a recording: integrate, sample on a grid, tabulate.
+
+use crate::closed_loop::{ClosedLoop, LoopError};
+use crate::record::{Table, column_names};
+use crate::{
+    Control, Dopri5, Dopri5Options, Integrator, OdeSystem, Output, SimError, Stats, Trajectory,
+};
+use selfmotion_control::SubTask;
+use selfmotion_kinematics::TaskMap;
+use selfmotion_model::Dynamics;
+
+/// The result of [`simulate`]: every sample recorded, and how the run ended.
+#[derive(Debug, Clone)]
+pub struct Recording {
+    /// One row per sample ([`column_names`]), from `t0` to the end or to the failure.
+    pub table: Table,
+    /// `None` if the run reached `t1`; otherwise why it stopped, with the time.
+    pub failure: Option<SimError<LoopError>>,
+    /// Work done by the integrator.
+    pub stats: Stats,
+}
+
+impl Recording {
+    /// Whether the run reached its end time without failing.
+    pub fn completed(&self) -> bool {
+        self.failure.is_none()
+    }
+}
+
+/// Integrates `closed_loop` from `y0` at `t0` to `t1` (s) with Dormand–Prince
+/// 5(4) (`options`), sampling every `sample_dt` seconds, and records each
+/// sample's state and diagnostics ([`ClosedLoop::sample_row`]).
+///
+/// A run that leaves the admissible region (singular `J`, non-invertible
+/// `M̂`, non-finite state) stops with the error and the time in
+/// [`Recording::failure`]; the samples before it are kept.
+///
+/// # Errors
+/// Only for bad arguments that prevent any integration (options, time span,
+/// sample interval, `y0` length); failures during the run go to the recording.
+pub fn simulate<P, D, T, S, R>(
+    closed_loop: &mut ClosedLoop<P, D, T, S, R>,
+    y0: &[f64],
+    t0: f64,
+    t1: f64,
+    sample_dt: f64,
+    options: Dopri5Options,
+) -> Result<Recording, SimError<LoopError>>
+where
+    P: Dynamics,
+    D: Dynamics,
+    T: TaskMap,
+    S: SubTask,
+    R: Trajectory,
+{
+    let mut solver = Dopri5::new(closed_loop.dim(), options).map_err(SimError::widen)?;
+    let mut samples: Vec<(f64, Vec<f64>)> = Vec::new();
+    let result = solver.integrate(
+        closed_loop,
+        t0,
+        y0,
+        t1,
+        Output::Grid { dt: sample_dt },
+        |t, y| {
+            samples.push((t, y.to_vec()));
+            Ok(Control::Continue)
+        },
+    );
+    let failure = match result {
+        Ok(_) => None,
+        Err(
+            e @ (SimError::InvalidOption { .. }
+            | SimError::InvalidTimeSpan { .. }
+            | SimError::InvalidSampleInterval { .. }
+            | SimError::Dimension { .. }),
+        ) => return Err(e),
+        Err(e) => Some(e),
+    };
+    let c = closed_loop.controller();
+    let mut table = Table::new(column_names(c.dof(), c.task_dim(), c.num_parameters()));
+    let mut scratch = vec![0.0; closed_loop.dim()];
+    let mut failure = failure;
+    for (t, y) in &samples {
+        match closed_loop.sample_row(*t, y, &mut scratch) {
+            Ok(row) => {
+                table.push(row);
+            }
+            Err(source) => {
+                failure.get_or_insert(SimError::System { t: *t, source });
+                break;
+            }
+        }
+    }
+    Ok(Recording {
+        table,
+        failure,
+        stats: solver.stats(),
+    })
+}
