@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use faer::{Col, ColRef, Mat};
+use faer::{ColRef, Mat};
 use proptest::prelude::*;
 use selfmotion_estimation::Update;
 use selfmotion_model::{Dynamics, PaperArm};
@@ -45,18 +45,6 @@ fn initial_filter_state_gives_zero_filtered_regressor() {
     assert_eq!(est.prediction_error().norm_max(), 0.0);
 }
 
-/// `Y_M(θ(t), θ̇(t))` along `θ(t) = θ + θ̇t + ½θ̈t²`.
-fn y_m_along(theta: &[f64], dtheta: &[f64], ddtheta: &[f64], t: f64) -> Mat<f64> {
-    let mut ws = PaperArm.workspace();
-    let q = Col::from_fn(3, |i| theta[i] + dtheta[i] * t + 0.5 * ddtheta[i] * t * t);
-    let v = Col::from_fn(3, |i| dtheta[i] + ddtheta[i] * t);
-    let mut y = Mat::zeros(3, 9);
-    PaperArm
-        .inertia_regressor(&mut ws, q.as_ref(), v.as_ref(), y.as_mut())
-        .unwrap();
-    y
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
@@ -86,9 +74,21 @@ proptest! {
         let chain = (est.filter_state_rate() + est.inertia_rate_regressor() + &y_m_ddtheta) * faer::Scale(alpha);
         prop_assert!(rel(chain.as_ref(), expected.as_ref()) < 1e-12, "chain rule: {}", rel(chain.as_ref(), expected.as_ref()));
 
+        // Independent route: central difference of the estimator's own Y_f along
+        // θ(t) = θ + θ̇t + ½θ̈t², θ̇(t) = θ̇ + θ̈t, P(t) = P + Ṗt.
         let dt = 1e-5;
-        let fd = (y_m_along(&theta, &dtheta, &ddtheta, dt) - y_m_along(&theta, &dtheta, &ddtheta, -dt)) * faer::Scale(0.5 / dt);
-        let by_fd = (est.filter_state_rate() + &fd) * faer::Scale(alpha);
-        prop_assert!(rel(by_fd.as_ref(), expected.as_ref()) < 1e-7, "finite difference: {}", rel(by_fd.as_ref(), expected.as_ref()));
+        let p_dot = est.filter_state_rate().to_owned();
+        let mut y_f_at = |t: f64| {
+            let q: Vec<f64> = (0..3).map(|i| theta[i] + dtheta[i] * t + 0.5 * ddtheta[i] * t * t).collect();
+            let v: Vec<f64> = (0..3).map(|i| dtheta[i] + ddtheta[i] * t).collect();
+            let mut shifted = state.clone();
+            for (k, i) in est.layout().filter().enumerate() {
+                shifted[i] += t * p_dot[(k % 3, k / 3)];
+            }
+            est.evaluate(&PaperArm, &mut ws, ColRef::from_slice(&q), ColRef::from_slice(&v), &shifted).unwrap();
+            est.filtered_regressor().to_owned()
+        };
+        let fd = (y_f_at(dt) - y_f_at(-dt)) * faer::Scale(0.5 / dt);
+        prop_assert!(rel(fd.as_ref(), expected.as_ref()) < 1e-7, "finite difference: {}", rel(fd.as_ref(), expected.as_ref()));
     }
 }
