@@ -424,6 +424,7 @@ impl Integrator for Dopri5 {
         // Previous accepted error (PI controller); DOPRI5 starts it at 1e-4.
         let mut err_prev: f64 = 1e-4;
         let mut rejected_last = false;
+        let mut stage_failures = 0;
 
         while self.t < t1 {
             let t = self.t;
@@ -440,7 +441,28 @@ impl Integrator for Dopri5 {
             // Stretch or shorten the step by up to 1 % to land on t1 (DOPRI5's rule).
             let last = t + 1.01 * h >= t1;
             let h_try = if last { t1 - t } else { h };
-            let err = self.try_step(system, t, h_try)?;
+            // A system error at a trial stage (not at an accepted state) is a
+            // rejection: the stage states of an explicit Runge–Kutta step can
+            // leave the system's domain (for example a matrix that must stay
+            // positive definite) while the solution does not. The step is
+            // retried 4× shorter, up to `MAX_STAGE_RETRIES` times in a row.
+            let err = match self.try_step(system, t, h_try) {
+                Ok(err) => {
+                    stage_failures = 0;
+                    err
+                }
+                Err(e @ SimError::System { .. })
+                    if o.fixed_step.is_none() && stage_failures < MAX_STAGE_RETRIES =>
+                {
+                    drop(e);
+                    stage_failures += 1;
+                    self.stats.rejected_steps += 1;
+                    h = h_try * 0.25;
+                    rejected_last = true;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
             if !err.is_finite() {
                 return Err(SimError::NonFiniteState { t, h: h_try });
             }
@@ -481,6 +503,11 @@ impl Integrator for Dopri5 {
         self.stats
     }
 }
+
+/// Consecutive trial steps whose stages the system refused before the
+/// integration gives up with that error (each retry is 4× shorter, so the
+/// last trial stage lies within `4⁻⁸ h` of the accepted state).
+const MAX_STAGE_RETRIES: usize = 8;
 
 /// Weighted RMS norm `sqrt(mean((vᵢ / skᵢ)²))` with `skᵢ = atol + rtol · max(|aᵢ|, |bᵢ|)`.
 fn weighted_rms(rtol: f64, atol: f64, v: impl Fn(usize) -> f64, a: &[f64], b: &[f64]) -> f64 {
