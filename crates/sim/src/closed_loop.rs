@@ -25,6 +25,17 @@ pub enum LoopError {
     /// The plant's inertia matrix `M(θ; φ)` is not positive definite.
     #[error("plant inertia M(theta; phi) is not positive definite")]
     PlantInertia,
+    /// A joint moves faster than the loop's speed limit
+    /// ([`ClosedLoop::with_speed_limit`]): the run is taken to have diverged.
+    #[error("joint {joint} speed {speed} rad/s exceeds the limit {limit} rad/s")]
+    SpeedLimit {
+        /// Joint index, from 0.
+        joint: usize,
+        /// Its speed |θ̇ᵢ| (rad/s).
+        speed: f64,
+        /// The limit (rad/s).
+        limit: f64,
+    },
     /// The trajectory and the task map disagree on the task dimension.
     #[error("trajectory has {trajectory} coordinates, the task map {task}")]
     TaskDimension {
@@ -80,6 +91,7 @@ pub struct ClosedLoop<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Traje
     controller: Controller<D, T, S>,
     trajectory: R,
     layout: LoopLayout,
+    speed_limit: f64,
     mass: Mat<f64>,
     accel: Col<f64>,
     bias: Col<f64>,
@@ -135,6 +147,7 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
             controller,
             trajectory,
             layout,
+            speed_limit: f64::INFINITY,
             mass: Mat::zeros(n, n),
             accel: Col::zeros(n),
             bias: Col::zeros(n),
@@ -143,6 +156,17 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
             ddx_d: vec![0.0; m],
             llt_buf: MemBuffer::new(llt_req),
         })
+    }
+
+    /// Stops the run with [`LoopError::SpeedLimit`] as soon as a joint rate
+    /// exceeds `limit` (rad/s, > 0) at any evaluation: a real arm's speed
+    /// limit, and a cheap way to end a run whose solution escapes (the
+    /// integrator would otherwise shrink its step without end). Default, and for a `limit` that is not
+    /// a number > 0: no limit.
+    #[must_use]
+    pub fn with_speed_limit(mut self, limit: f64) -> Self {
+        self.speed_limit = if limit > 0.0 { limit } else { f64::INFINITY };
+        self
     }
 
     /// The state layout.
@@ -220,6 +244,13 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> OdeSystem
         let l = self.layout;
         let theta = ColRef::from_slice(&y[l.theta()]);
         let dtheta = ColRef::from_slice(&y[l.dtheta()]);
+        if let Some(joint) = (0..l.n).find(|&i| dtheta[i].abs() > self.speed_limit) {
+            return Err(LoopError::SpeedLimit {
+                joint,
+                speed: dtheta[joint].abs(),
+                limit: self.speed_limit,
+            });
+        }
         self.trajectory
             .evaluate(t, &mut self.x_d, &mut self.dx_d, &mut self.ddx_d);
         let reference = Reference {

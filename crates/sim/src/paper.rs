@@ -2,11 +2,12 @@
 //! departures of the reproduction protocol made explicit and selectable.
 
 use crate::closed_loop::{ClosedLoop, LoopError};
+use crate::scenario::{Adaptation, assemble};
 use crate::{PaperTrajectory, SimError};
-use faer::{Col, Mat};
-use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits};
-use selfmotion_estimation::{AdmissibleSet, Update};
-use selfmotion_kinematics::{PlanarTask, PlanarTaskMap, TaskMap};
+use faer::Col;
+use selfmotion_control::{Gains, JointLimits};
+use selfmotion_estimation::Update;
+use selfmotion_kinematics::{PlanarTask, PlanarTaskMap};
 use selfmotion_model::PaperArm;
 
 /// θ(t0) of section 7 (rad); joints 1 and 2 start on their lower limits (ERRATA E7).
@@ -47,6 +48,10 @@ pub struct PaperOptions {
     pub margin: f64,
     /// Boundary layer ε of the projection (kg·m²).
     pub boundary_layer: f64,
+    /// Joint speed (rad/s) beyond which the run is stopped as diverged
+    /// ([`ClosedLoop::with_speed_limit`]); the paper's motion stays below
+    /// 1 rad/s.
+    pub speed_limit: f64,
 }
 
 impl Default for PaperOptions {
@@ -59,6 +64,7 @@ impl Default for PaperOptions {
             update: Update::LeastSquares,
             margin: 1e-3,
             boundary_layer: 1e-3,
+            speed_limit: 20.0,
         }
     }
 }
@@ -100,53 +106,26 @@ pub fn true_parameters() -> Col<f64> {
 /// Invalid options (gains, an estimate outside the admissible set, a bad
 /// `Γ(t0)` scale), reported by the layer that rejects them.
 pub fn paper_loop(options: &PaperOptions) -> Result<(PaperLoop, Vec<f64>), ScenarioError> {
-    let arm = PaperArm;
-    let phi = true_parameters();
     let task = PlanarTaskMap::new(&PaperArm::LINK_LENGTHS, PlanarTask::Position)
         .map_err(|e| LoopError::Control(e.into()))?;
     let limits = JointLimits::new(&LIMITS_MIN, &LIMITS_MAX).map_err(LoopError::Control)?;
-    let set = AdmissibleSet::new(
-        arm.inertia_certificate(),
-        options.margin,
-        options.boundary_layer,
-    )
-    .map_err(|e| LoopError::Control(e.into()))?;
-    let controller = Controller::new(
-        arm,
-        task.clone(),
-        limits,
-        options.gains,
-        set,
-        EstimatorChoice {
-            update: options.update,
-        },
-    )
-    .map_err(LoopError::Control)?;
-    let p = PaperArm::NUM_PARAMETERS;
-    let phi_hat0 = match &options.initial_estimate {
-        InitialEstimate::Fraction(f) => Col::from_fn(p, |i| f * phi[i]),
-        InitialEstimate::Values(v) if v.len() == p => Col::from_fn(p, |i| v[i]),
-        InitialEstimate::Values(v) => {
-            return Err(ScenarioError::EstimateLength {
-                expected: p,
-                got: v.len(),
-            });
-        }
+    let adaptation = Adaptation {
+        gains: options.gains,
+        update: options.update,
+        margin: options.margin,
+        boundary_layer: options.boundary_layer,
+        initial_estimate: &options.initial_estimate,
+        gamma0: options.gamma0,
     };
-    let theta0 = Col::from_fn(3, |i| THETA0[i]);
-    let dtheta0 = Col::from_fn(3, |i| options.dtheta0[i]);
-    let mut x0 = Col::zeros(2);
-    let mut ws = task.workspace();
-    task.position(&mut ws, theta0.as_ref(), x0.as_mut())
-        .map_err(|e| LoopError::Control(e.into()))?;
-    let trajectory = PaperTrajectory::new(0.0, [x0[0], x0[1]])?;
-    let mut closed_loop = ClosedLoop::new(arm, phi.as_ref(), controller, phi.as_ref(), trajectory)?;
-    let gamma0 = Mat::from_fn(p, p, |i, j| if i == j { options.gamma0 } else { 0.0 });
-    let y0 = closed_loop.initial_state(
-        theta0.as_ref(),
-        dtheta0.as_ref(),
-        phi_hat0.as_ref(),
-        gamma0.as_ref(),
-    )?;
-    Ok((closed_loop, y0))
+    assemble(
+        PaperArm,
+        true_parameters(),
+        PaperArm.inertia_certificate(),
+        task,
+        limits,
+        &adaptation,
+        &THETA0,
+        &options.dtheta0,
+        |x0| Ok(PaperTrajectory::new(0.0, [x0[0], x0[1]])?),
+    )
 }
