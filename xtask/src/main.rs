@@ -104,9 +104,28 @@ fn reproduce(o: &Options) -> Result<bool, String> {
     }
     let ok = report::write(o, &pairs, t1)?;
     println!("wrote {}", o.out.join("report.md").display());
+    if let Some(docs) = &o.docs {
+        copy_docs(&o.out, docs)?;
+        println!("refreshed the figures and report in {}", docs.display());
+    }
     println!("done in {:.2} s", start.elapsed().as_secs_f64());
     if !ok {
         eprintln!("a closed-loop identity exceeded its tolerance: see report.md");
     }
     Ok(ok)
+}
+
+/// Copies the PNG figures and report.md from `out` to `docs`.
+fn copy_docs(out: &std::path::Path, docs: &std::path::Path) -> Result<(), String> {
+    std::fs::create_dir_all(docs).map_err(|e| format!("{}: {e}", docs.display()))?;
+    let entries = std::fs::read_dir(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    for entry in entries {
+        let path = entry.map_err(|e| e.to_string())?.path();
+        let keep = path.extension().is_some_and(|x| x == "png") || path.file_name().is_some_and(|n| n == "report.md");
+        if keep {
+            let target = docs.join(path.file_name().unwrap_or_default());
+            std::fs::copy(&path, &target).map_err(|e| format!("{}: {e}", target.display()))?;
+        }
+    }
+    Ok(())
 }

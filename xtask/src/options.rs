@@ -33,6 +33,9 @@ pub struct Options {
     pub rtol: f64,
     /// Window selection.
     pub only: Only,
+    /// Where to refresh the committed copies of the figures and the report
+    /// (`None`: do not).
+    pub docs: Option<PathBuf>,
 }
 
 pub const HELP: &str = "\
@@ -51,6 +54,10 @@ Options:
                               absolute tolerance 1e-3 * R)
   --only paper|extended       only the [0, 40] s or the [0, 100] s window
                               (default: both, from [0, 100] s runs)
+  --docs DIR                  also copy the PNG figures and report.md there
+                              (default: docs/reproduction, the copies the
+                              README shows)
+  --no-docs                   do not refresh those copies
   -h, --help                  this text
 
 Exit status: 0 when every run was carried out and every closed-loop identity
@@ -67,6 +74,7 @@ pub fn parse(args: &[String]) -> Result<Option<Options>, String> {
         estimate: Estimate::Fraction(0.5),
         rtol: 1e-9,
         only: Only::Both,
+        docs: Some(PathBuf::from("docs/reproduction")),
     };
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -78,6 +86,8 @@ pub fn parse(args: &[String]) -> Result<Option<Options>, String> {
         match a.as_str() {
             "-h" | "--help" => return Ok(None),
             "--out" => o.out = PathBuf::from(value("--out")?),
+            "--docs" => o.docs = Some(PathBuf::from(value("--docs")?)),
+            "--no-docs" => o.docs = None,
             "--initial-estimate" => o.estimate = parse_estimate(&value("--initial-estimate")?)?,
             "--rtol" => {
                 let v = value("--rtol")?;
@@ -141,6 +151,9 @@ mod tests {
         assert_eq!(o.estimate, Estimate::Fraction(1.0));
         assert_eq!(o.rtol, 1e-8);
         assert_eq!(o.only, Only::Paper);
+        assert_eq!(o.docs, Some(PathBuf::from("docs/reproduction")));
+        assert_eq!(parse(&args("--no-docs")).unwrap().unwrap().docs, None);
+        assert_eq!(parse(&args("--docs d")).unwrap().unwrap().docs, Some(PathBuf::from("d")));
         let nine = parse(&args("--initial-estimate 1,2,3,4,5,6,7,8,9"))
             .unwrap()
             .unwrap();
