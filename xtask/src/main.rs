@@ -121,7 +121,8 @@ fn copy_docs(out: &std::path::Path, docs: &std::path::Path) -> Result<(), String
     let entries = std::fs::read_dir(out).map_err(|e| format!("{}: {e}", out.display()))?;
     for entry in entries {
         let path = entry.map_err(|e| e.to_string())?.path();
-        let keep = path.extension().is_some_and(|x| x == "png") || path.file_name().is_some_and(|n| n == "report.md");
+        let keep = path.extension().is_some_and(|x| x == "png")
+            || path.file_name().is_some_and(|n| n == "report.md");
         if keep {
             let target = docs.join(path.file_name().unwrap_or_default());
             std::fs::copy(&path, &target).map_err(|e| format!("{}: {e}", target.display()))?;

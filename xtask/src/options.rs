@@ -153,7 +153,10 @@ mod tests {
         assert_eq!(o.only, Only::Paper);
         assert_eq!(o.docs, Some(PathBuf::from("docs/reproduction")));
         assert_eq!(parse(&args("--no-docs")).unwrap().unwrap().docs, None);
-        assert_eq!(parse(&args("--docs d")).unwrap().unwrap().docs, Some(PathBuf::from("d")));
+        assert_eq!(
+            parse(&args("--docs d")).unwrap().unwrap().docs,
+            Some(PathBuf::from("d"))
+        );
         let nine = parse(&args("--initial-estimate 1,2,3,4,5,6,7,8,9"))
             .unwrap()
             .unwrap();
