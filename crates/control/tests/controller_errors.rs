@@ -1,0 +1,281 @@
+//! Misuse of the controller returns its error, never a panic nor a NaN
+//! torque: invalid gains, a singular Jacobian (Remark 2, ERRATA E7),
+//! mismatched dimensions, non-finite measurements and an initial estimate
+//! outside the admissible set (ERRATA E3).
+
+mod controller_support;
+
+use controller_support::{
+    OwnedReference, admissible_set, col, paper_controller, paper_limits, paper_phi,
+};
+use faer::{Col, Mat};
+use selfmotion_control::{ControlError, Controller, EstimatorChoice, Gains, JointLimits};
+use selfmotion_estimation::EstimationError;
+use selfmotion_kinematics::{KinematicsError, PlanarTask, PlanarTaskMap};
+use selfmotion_model::{ModelError, PaperArm};
+
+/// The paper's controller with its state at θ (θ̇ = 0, φ̂ = φ, Γ = I).
+fn paper_at(theta: &[f64]) -> (Controller<PaperArm, PlanarTaskMap, JointLimits>, Vec<f64>) {
+    let mut ctl = paper_controller(Gains::paper());
+    let mut state = vec![0.0; ctl.layout().dim()];
+    ctl.initial_state(
+        col(theta).as_ref(),
+        Col::zeros(3).as_ref(),
+        paper_phi().as_ref(),
+        Mat::identity(9, 9).as_ref(),
+        &mut state,
+    )
+    .unwrap();
+    (ctl, state)
+}
+
+fn reference() -> OwnedReference {
+    OwnedReference::new(&[0.3, 0.4], &[0.0, 0.05], &[0.0, 0.0])
+}
+
+#[test]
+fn each_invalid_gain_is_named() {
+    let p = Gains::paper();
+    let with = |k: usize, v: f64| {
+        let mut g = [p.alpha, p.sigma1, p.sigma2, p.k_n, p.k_y, p.k_s, p.delta];
+        g[k] = v;
+        g
+    };
+    let names = ["alpha", "sigma1", "sigma2", "k_n", "k_y", "k_s", "delta"];
+    for (k, name) in names.iter().enumerate() {
+        let bad: &[f64] = if *name == "k_s" {
+            &[-1e-12, -1.0, f64::NAN, f64::INFINITY]
+        } else {
+            &[0.0, -1.0, f64::NAN, f64::INFINITY]
+        };
+        for &v in bad {
+            let g = with(k, v);
+            let err = Gains::new(g[0], g[1], g[2], g[3], g[4], g[5], g[6]).unwrap_err();
+            assert!(
+                matches!(err, ControlError::InvalidGain { name: n, .. } if n == *name),
+                "{name} = {v}: {err:?}"
+            );
+            // A struct literal bypasses Gains::new; the controller validates again.
+            let literal = Gains {
+                alpha: g[0],
+                sigma1: g[1],
+                sigma2: g[2],
+                k_n: g[3],
+                k_y: g[4],
+                k_s: g[5],
+                delta: g[6],
+            };
+            let task = PlanarTaskMap::new(&PaperArm::LINK_LENGTHS, PlanarTask::Position).unwrap();
+            let err = Controller::new(
+                PaperArm,
+                task,
+                paper_limits(),
+                literal,
+                admissible_set(PaperArm.inertia_certificate()),
+                EstimatorChoice::default(),
+            )
+            .err()
+            .unwrap();
+            assert!(
+                matches!(err, ControlError::InvalidGain { name: n, .. } if n == *name),
+                "controller, {name} = {v}: {err:?}"
+            );
+        }
+    }
+    // k_s = 0 is valid (the paper's second run).
+    assert!(p.with_k_s(0.0).is_ok());
+}
+
+#[test]
+fn singular_jacobian_is_an_error_not_nan() {
+    // Stretched (θ2 = θ3 = 0) and within δ of it.
+    for theta in [[0.5, 0.0, 0.0], [0.5, 1e-5, 0.0], [0.5, 0.0, 1e-5]] {
+        let (mut ctl, state) = paper_at(&[0.5, 0.5, 3.3]);
+        let mut dstate = vec![f64::MAX; state.len()];
+        let err = ctl
+            .step(
+                col(&theta).as_ref(),
+                Col::zeros(3).as_ref(),
+                reference().as_ref(),
+                &state,
+                &mut dstate,
+            )
+            .unwrap_err();
+        match err {
+            ControlError::Kinematics(KinematicsError::Singular { sigma_min, delta }) => {
+                assert!(
+                    sigma_min < delta && delta == Gains::paper().delta,
+                    "{theta:?}"
+                );
+            }
+            other => panic!("{theta:?}: expected Singular, got {other:?}"),
+        }
+        assert!(
+            dstate.iter().all(|&v| v == f64::MAX),
+            "dstate written on error"
+        );
+    }
+}
+
+#[test]
+fn mismatched_dimensions_are_rejected() {
+    let (mut ctl, state) = paper_at(&[0.5, 0.5, 3.3]);
+    let theta = col(&[0.6, 0.7, 2.0]);
+    let zero3 = Col::zeros(3);
+    let r = reference();
+    let mut dstate = vec![0.0; state.len()];
+    let is_dimension = |e: &ControlError| {
+        matches!(
+            e,
+            ControlError::Argument(ModelError::Dimension { .. })
+                | ControlError::Estimation(EstimationError::Model(ModelError::Dimension { .. }))
+        )
+    };
+    let short = Col::zeros(2);
+    let e = ctl
+        .step(
+            short.as_ref(),
+            zero3.as_ref(),
+            r.as_ref(),
+            &state,
+            &mut dstate,
+        )
+        .unwrap_err();
+    assert!(is_dimension(&e), "theta: {e:?}");
+    let e = ctl
+        .step(
+            theta.as_ref(),
+            Col::zeros(4).as_ref(),
+            r.as_ref(),
+            &state,
+            &mut dstate,
+        )
+        .unwrap_err();
+    assert!(is_dimension(&e), "dtheta: {e:?}");
+    let wide = OwnedReference::new(&[0.3, 0.4, 0.0], &[0.0, 0.0], &[0.0, 0.0]);
+    let e = ctl
+        .step(
+            theta.as_ref(),
+            zero3.as_ref(),
+            wide.as_ref(),
+            &state,
+            &mut dstate,
+        )
+        .unwrap_err();
+    assert!(is_dimension(&e), "x_d: {e:?}");
+    let e = ctl
+        .step(
+            theta.as_ref(),
+            zero3.as_ref(),
+            r.as_ref(),
+            &state[1..],
+            &mut dstate,
+        )
+        .unwrap_err();
+    assert!(is_dimension(&e), "state: {e:?}");
+    let e = ctl
+        .step(
+            theta.as_ref(),
+            zero3.as_ref(),
+            r.as_ref(),
+            &state,
+            &mut dstate[1..],
+        )
+        .unwrap_err();
+    assert!(is_dimension(&e), "dstate: {e:?}");
+
+    // Parts of different joint counts.
+    let gains = Gains::paper();
+    let four = PlanarTaskMap::new(&[0.4, 0.3, 0.2, 0.1], PlanarTask::Position).unwrap();
+    let e = Controller::new(
+        PaperArm,
+        four,
+        paper_limits(),
+        gains,
+        admissible_set(PaperArm.inertia_certificate()),
+        EstimatorChoice::default(),
+    )
+    .err()
+    .unwrap();
+    assert!(is_dimension(&e), "task map with 4 joints: {e:?}");
+    let task = PlanarTaskMap::new(&PaperArm::LINK_LENGTHS, PlanarTask::Position).unwrap();
+    let limits4 = JointLimits::new(&[0.1; 4], &[1.0; 4]).unwrap();
+    let e = Controller::new(
+        PaperArm,
+        task,
+        limits4,
+        gains,
+        admissible_set(PaperArm.inertia_certificate()),
+        EstimatorChoice::default(),
+    )
+    .err()
+    .unwrap();
+    assert!(is_dimension(&e), "sub-task with 4 joints: {e:?}");
+}
+
+#[test]
+fn non_finite_measurements_are_rejected() {
+    let (mut ctl, state) = paper_at(&[0.5, 0.5, 3.3]);
+    let mut dstate = vec![0.0; state.len()];
+    let good = [0.6, 0.7, 2.0];
+    for bad in [f64::NAN, f64::INFINITY] {
+        for i in 0..3 {
+            let mut t = good;
+            t[i] = bad;
+            for (theta, dtheta) in [(col(&t), Col::zeros(3)), (col(&good), col(&t))] {
+                let e = ctl
+                    .step(
+                        theta.as_ref(),
+                        dtheta.as_ref(),
+                        reference().as_ref(),
+                        &state,
+                        &mut dstate,
+                    )
+                    .unwrap_err();
+                assert!(
+                    matches!(e, ControlError::Argument(ModelError::NonFinite { index, .. }) if index == i),
+                    "{t:?}: {e:?}"
+                );
+            }
+        }
+        let r = OwnedReference::new(&[0.3, bad], &[0.0, 0.0], &[0.0, 0.0]);
+        let e = ctl
+            .step(
+                col(&good).as_ref(),
+                Col::zeros(3).as_ref(),
+                r.as_ref(),
+                &state,
+                &mut dstate,
+            )
+            .unwrap_err();
+        assert!(
+            matches!(e, ControlError::Argument(ModelError::NonFinite { .. })),
+            "x_d: {e:?}"
+        );
+    }
+}
+
+#[test]
+fn initial_estimate_outside_the_admissible_set_is_rejected() {
+    let mut ctl = paper_controller(Gains::paper());
+    let mut state = vec![0.0; ctl.layout().dim()];
+    let theta0 = col(&[0.5, 0.5, 3.3]);
+    // The paper's φ̂(t0) = 0 (ERRATA E3) and a negative φ3.
+    let mut negative = paper_phi();
+    negative[2] = -0.01;
+    for phi_hat0 in [Col::zeros(9), negative] {
+        let e = ctl
+            .initial_state(
+                theta0.as_ref(),
+                Col::zeros(3).as_ref(),
+                phi_hat0.as_ref(),
+                Mat::identity(9, 9).as_ref(),
+                &mut state,
+            )
+            .unwrap_err();
+        assert!(
+            matches!(e, ControlError::Estimation(EstimationError::OutsideAdmissibleSet { h }) if h < 0.0),
+            "{e:?}"
+        );
+    }
+}
