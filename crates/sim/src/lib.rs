@@ -60,6 +60,7 @@ pub mod ode;
 pub mod paper;
 pub mod record;
 pub mod run;
+pub mod scenario;
 pub mod trajectory;
 
 pub use closed_loop::{ClosedLoop, LoopError, LoopLayout};
@@ -70,4 +71,5 @@ pub use ode::{
 };
 pub use record::{Table, column_names};
 pub use run::{Recording, simulate};
+pub use scenario::{PlanarLoop, PlanarScenario};
 pub use trajectory::{CubicSpline, PaperTrajectory, SineTerm, SplineEnds, SumOfSines, Trajectory};
