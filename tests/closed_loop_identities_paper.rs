@@ -1,0 +1,169 @@
+//! The closed loop's exact identities (ERRATA, "Exact identities") on the
+//! paper's arm, each its own test: (A3), (44)/(45), (55)/(D5) and (C3), for
+//! α = 1 and 2, k_s = 2 and 0, θ̇(t0) = 0 and θ̇(t0) ≠ 0 (so that p(t0) ≠ 0),
+//! from φ̂(t0) = 0.9 φ over [0, 10] s. And a finding: from φ̂(t0) = ½ φ the
+//! runs stop early, while the identities hold on every sample before.
+//!
+//! Tolerance rule: `closed_loop_common` (accepted steps × (RTOL·scale + ATOL)).
+
+mod closed_loop_common;
+
+use closed_loop_common as common;
+use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop};
+use selfmotion::sim::{Dopri5Options, Recording, simulate};
+use std::sync::OnceLock;
+
+/// Run length (s) of the completed runs.
+const T1: f64 = 10.0;
+/// Sample interval (s); fine enough to see the projection's bursts (C3).
+const DT: f64 = 0.002;
+/// A nonzero θ̇(t0) (rad/s). It moves joints 1 and 2 off their lower limits
+/// (θ(t0) starts on them, ERRATA E7); one that pushes joint 2 below its limit,
+/// [0.1, −0.2, 0.3], makes the α = 1, k_s = 2 run stall at t ≈ 5.4 s.
+const DTHETA0: [f64; 3] = [0.05, 0.1, -0.1];
+/// The shortest inactive stretch of the projection (s) a completed run must
+/// have: a fifth of the run.
+const LONG_STRETCH: f64 = 0.2 * T1;
+
+/// One run of the paper's loop and the options it used.
+struct Run {
+    options: PaperOptions,
+    recording: Recording,
+}
+
+impl Run {
+    fn new(options: PaperOptions, t1: f64, integrator: Dopri5Options) -> Self {
+        let (mut closed_loop, y0) = paper_loop(&options).expect("valid paper options");
+        let recording =
+            simulate(&mut closed_loop, &y0, 0.0, t1, DT, integrator).expect("valid run");
+        Self { options, recording }
+    }
+
+    fn label(&self) -> String {
+        let o = &self.options;
+        format!(
+            "alpha {}, k_s {}, dtheta0 {:?}, {:?}",
+            o.gains.alpha, o.gains.k_s, o.dtheta0, o.initial_estimate
+        )
+    }
+}
+
+/// The run's last sample time (s).
+fn end_time(recording: &Recording) -> f64 {
+    let t = common::column(&recording.table, "t");
+    t[t.len() - 1]
+}
+
+fn options(alpha: f64, k_s: f64, dtheta0: [f64; 3], estimate: f64) -> PaperOptions {
+    let mut options = PaperOptions {
+        dtheta0,
+        initial_estimate: InitialEstimate::Fraction(estimate),
+        ..PaperOptions::default()
+    };
+    options.gains.alpha = alpha;
+    options.gains = options.gains.with_k_s(k_s).expect("k_s >= 0");
+    options
+}
+
+/// The eight runs (α × k_s × θ̇(t0)) from 0.9 φ, computed once per test
+/// binary; the identity tests check every sample recorded, [`every_run_completes`]
+/// that the runs reached their end.
+fn runs() -> &'static [Run] {
+    static RUNS: OnceLock<Vec<Run>> = OnceLock::new();
+    RUNS.get_or_init(|| {
+        let mut runs = Vec::new();
+        for alpha in [1.0, 2.0] {
+            for k_s in [2.0, 0.0] {
+                for dtheta0 in [[0.0; 3], DTHETA0] {
+                    let run = Run::new(options(alpha, k_s, dtheta0, 0.9), T1, common::options());
+                    runs.push(run);
+                }
+            }
+        }
+        runs
+    })
+}
+
+#[test]
+fn every_run_completes() {
+    for run in runs() {
+        let failure = &run.recording.failure;
+        assert!(failure.is_none(), "{}: {failure:?}", run.label());
+    }
+}
+
+#[test]
+fn filter_identity_a3_holds() {
+    for run in runs() {
+        common::assert_filter_identity(&run.label(), &run.recording, 3);
+    }
+}
+
+#[test]
+fn y_decays_as_eq_44_45() {
+    for run in runs() {
+        let sigma2 = run.options.gains.sigma2;
+        common::assert_y_decay(&run.label(), &run.recording, 2, sigma2);
+    }
+}
+
+#[test]
+fn p_norm_decays_as_eq_55_d5() {
+    for run in runs() {
+        let p0 = common::assert_p_decay(&run.label(), &run.recording, run.options.gains.k_n);
+        if run.options.dtheta0 != [0.0; 3] {
+            assert!(p0 > 1e-2, "{}: p(t0) = {p0} should be nonzero", run.label());
+        }
+    }
+}
+
+#[test]
+fn lyapunov_balance_c3_holds_while_projection_inactive() {
+    for run in runs() {
+        let longest = common::assert_lyapunov_balance(&run.label(), &run.recording);
+        assert!(
+            longest >= LONG_STRETCH,
+            "{}: longest stretch {longest} s",
+            run.label()
+        );
+    }
+}
+
+/// Finding (not a property of the paper): from φ̂(t0) = ½ φ, Γ(t0) = I, the
+/// paper's loop cannot be integrated past t ≈ 1.70 s (k_s = 2) or t ≈ 0.92 s
+/// (k_s = 0): the step size collapses and the run stops with a failure, at a
+/// time that does not move with the step budget. With k_s = 2 the joint rates
+/// and torques blow up at that time; with k_s = 0 they stay small while
+/// h(φ̂) sits on 0 (the admissible set's boundary). Every sample recorded
+/// before the stop satisfies the four identities.
+#[test]
+fn half_estimate_run_stops_early_and_identities_hold_before() {
+    for k_s in [2.0, 0.0] {
+        let stop = |max_steps| {
+            let integrator = Dopri5Options {
+                max_steps,
+                ..common::options()
+            };
+            let run = Run::new(options(1.0, k_s, [0.0; 3], 0.5), 3.0, integrator);
+            let failure = run.recording.failure.as_ref().map(ToString::to_string);
+            assert!(failure.is_some(), "{}: expected a stop", run.label());
+            eprintln!("[{}] stopped: {}", run.label(), failure.unwrap_or_default());
+            run
+        };
+        let run = stop(3000);
+        let end = end_time(&run.recording);
+        // Twice the budget reaches no further: the steps pile up at one time.
+        let end_more = end_time(&stop(6000).recording);
+        assert!(
+            (end - end_more).abs() <= DT,
+            "stops at {end} and {end_more} s"
+        );
+        assert!(end < 2.0, "{}: stopped at {end} s", run.label());
+        let label = run.label();
+        let r = &run.recording;
+        common::assert_filter_identity(&label, r, 3);
+        common::assert_y_decay(&label, r, 2, run.options.gains.sigma2);
+        common::assert_p_decay(&label, r, run.options.gains.k_n);
+        common::assert_lyapunov_balance(&label, r);
+    }
+}
