@@ -464,12 +464,15 @@ impl Estimator {
         self.h
     }
 
-    /// Weight `c ∈ (0, 1]` with which the projection acted in the last evaluation, `0` if it did not.
+    /// Boundary-layer weight `c ∈ [0, 1]` of the last evaluation: `0` where the
+    /// projection is inactive (`h ≥ ε`), else the factor removing the outward
+    /// part of the update and scaling `Ṙ = (1 − c) WᵀW`.
     pub fn projection_weight(&self) -> f64 {
         self.projection_weight
     }
 
-    /// Whether the projection acted in the last evaluation.
+    /// Whether the projection acted in the last evaluation (`c > 0`: `φ̂` in
+    /// the boundary layer; (C3) then holds only as an inequality).
     pub fn projection_active(&self) -> bool {
         self.projection_weight > 0.0
     }

@@ -25,16 +25,18 @@
 //! update `d = Γ Wᵀ z` and `c = clamp(1 − h/ε, 0, 1)`:
 //!
 //! ```text
-//! if c > 0 and ∇hᵀd < 0 (d points out of S):
-//!     φ̂̇ = d − c · Γ∇h (∇hᵀd) / (∇hᵀΓ∇h),     Ṙ = (1 − c) · WᵀW
-//! otherwise:
-//!     φ̂̇ = d,                                  Ṙ = WᵀW (eq. 47)
+//! φ̂̇ = d − c · Γ∇h min(∇hᵀd, 0) / (∇hᵀΓ∇h)     (the outward part of d, scaled by c)
+//! Ṙ  = (1 − c) · WᵀW                           (eq. 47 for c = 0)
 //! ```
 //!
-//! The correction vanishes continuously as `∇hᵀd → 0⁻` and as `h → ε`. Along
-//! it `ḣ = (1 − c) ∇hᵀd`, which is zero at `h = 0`: the outward part is removed
-//! entirely there and `S` is invariant. The information matrix stops growing in
-//! proportion to `c` (`Γ` stops shrinking while the projection acts).
+//! Both are continuous in the state: the correction vanishes as `∇hᵀd → 0⁻`
+//! and as `h → ε`, and `Ṙ`'s factor depends on `h` only (scaling it only when
+//! `d` points outward, as the unsmoothed projection does, makes `Ṙ` jump where
+//! `∇hᵀd` changes sign, which stalled DOPRI5 on the boundary). Along the
+//! correction `ḣ = (1 − c) ∇hᵀd` for outward `d`, which is zero at `h = 0`: the
+//! outward part is removed entirely there and `S` is invariant. The
+//! information matrix stops growing in proportion to `c` (`Γ` stops shrinking
+//! in the boundary layer).
 //!
 //! **What survives of the Lyapunov argument (C2).** With `φ̃ = φ − φ̂` and
 //! `z = W φ̃` (34), `V̇₁ = −½|z|² − ½c|z|² − φ̃ᵀR(φ̂̇ − d)`, and
@@ -233,8 +235,12 @@ impl AdmissibleSet {
     /// the gradient of the last [`AdmissibleSet::evaluate`] ([module docs](self)):
     /// `d ← d − c · Γ∇h (∇hᵀd)/(∇hᵀΓ∇h)` when `c > 0` and `∇hᵀd < 0`.
     /// `apply_gain` must overwrite its argument `x` with `Γ x`; `gamma_gradient`
-    /// (p) is scratch for `Γ∇h`. Returns the weight applied: `c` if the
-    /// projection acted, `0` otherwise (then `d` is unchanged).
+    /// (p) is scratch for `Γ∇h`. Returns the boundary-layer weight `c`, by
+    /// which the information matrix's growth is scaled (`Ṙ = (1 − c)WᵀW`)
+    /// throughout the layer, whether or not `d` pointed outward: scaling it only
+    /// for outward updates would make `Ṙ` jump where `∇hᵀd` changes sign, a
+    /// discontinuity that stalls adaptive integrators on the boundary. Freezing
+    /// `R` also for inward updates only strengthens `V̇1 ≤ −½zᵀz`.
     ///
     /// # Errors
     /// [`EstimationError::OutsideAdmissibleSet`] if `∇hᵀΓ∇h` is not positive
@@ -249,8 +255,11 @@ impl AdmissibleSet {
         let c = self.boundary_weight(h);
         let grad = self.gradient.as_ref();
         let outward = dot(grad, d.rb());
-        if c == 0.0 || outward >= 0.0 {
+        if c == 0.0 {
             return Ok(0.0);
+        }
+        if outward >= 0.0 {
+            return Ok(c);
         }
         gamma_gradient.copy_from(grad);
         apply_gain(gamma_gradient.rb_mut());

@@ -82,12 +82,14 @@ proptest! {
         let outward = (grad.transpose() * &d) < 0.0;
         let c = set.boundary_weight(h);
 
+        // The weight is c throughout the boundary layer (it scales Ṙ there
+        // whatever the direction of d, so that Ṙ is continuous in the state);
+        // only an outward d is corrected.
+        prop_assert!((est.projection_weight() - c).abs() < 1e-15);
+        prop_assert_eq!(est.projection_active(), h < EPS);
         if h >= EPS || !outward {
-            prop_assert!(!est.projection_active());
             prop_assert_eq!(&rate, &d);
         } else {
-            prop_assert!(est.projection_active());
-            prop_assert!((est.projection_weight() - c).abs() < 1e-15);
             // Closed form with Γ∇h from a dense solve.
             let gamma_grad: Col<f64> = faer::linalg::solvers::Solve::solve(&r.partial_piv_lu(), &grad);
             let expected = &d - &gamma_grad * faer::Scale(c * (grad.transpose() * &d) / (grad.transpose() * &gamma_grad));
