@@ -850,3 +850,45 @@ proptest! {
         prop_assert!((solver.state()[0] - logistic_exact(r, y0, t1)).abs() < 1e-8);
     }
 }
+
+/// Decay `y' = −50 y` whose right-hand side refuses negative states, as a
+/// closed loop refuses an indefinite information matrix: the solution stays
+/// positive, but an explicit stage from a too-long step does not.
+struct PositiveDecay;
+
+impl OdeSystem for PositiveDecay {
+    type Error = f64;
+    fn dim(&self) -> usize {
+        1
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), f64> {
+        if y[0] < 0.0 {
+            return Err(y[0]);
+        }
+        dy[0] = -50.0 * y[0];
+        Ok(())
+    }
+}
+
+#[test]
+fn stage_outside_the_domain_rejects_the_step_instead_of_ending_the_run() {
+    let options = Dopri5Options {
+        rtol: 1e-8,
+        atol: 1e-12,
+        initial_step: Some(1.0),
+        ..Default::default()
+    };
+    let mut dopri = Dopri5::new(1, options).unwrap();
+    let outcome = dopri
+        .integrate(
+            &mut PositiveDecay,
+            0.0,
+            &[1.0],
+            0.5,
+            Output::Steps,
+            |_, _| Ok(Control::Continue),
+        )
+        .expect("the solution never leaves the domain");
+    assert!(outcome.stats.rejected_steps >= 1);
+    assert!((dopri.state()[0] - (-25.0_f64).exp()).abs() < 1e-12);
+}

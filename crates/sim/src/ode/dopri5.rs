@@ -425,6 +425,7 @@ impl Integrator for Dopri5 {
         let mut err_prev: f64 = 1e-4;
         let mut rejected_last = false;
         let mut stage_failures = 0;
+        let mut stage_error = None;
 
         while self.t < t1 {
             let t = self.t;
@@ -436,7 +437,13 @@ impl Integrator for Dopri5 {
             }
             let h_min = o.min_step.max(16.0 * f64::EPSILON * t.abs());
             if h < h_min {
-                return Err(SimError::StepSizeUnderflow { t, h, h_min });
+                // Steps that keep running into a system error shrink towards the
+                // time it starts at; report that error, not the underflow.
+                return Err(stage_error.take().unwrap_or(SimError::StepSizeUnderflow {
+                    t,
+                    h,
+                    h_min,
+                }));
             }
             // Stretch or shorten the step by up to 1 % to land on t1 (DOPRI5's rule).
             let last = t + 1.01 * h >= t1;
@@ -454,7 +461,7 @@ impl Integrator for Dopri5 {
                 Err(e @ SimError::System { .. })
                     if o.fixed_step.is_none() && stage_failures < MAX_STAGE_RETRIES =>
                 {
-                    drop(e);
+                    stage_error = Some(e);
                     stage_failures += 1;
                     self.stats.rejected_steps += 1;
                     h = h_try * 0.25;
@@ -487,6 +494,7 @@ impl Integrator for Dopri5 {
                     rejected_last = false;
                 }
             } else {
+                stage_error = None;
                 self.stats.rejected_steps += 1;
                 h = h_try * (o.safety * err.powf(-alpha)).max(o.min_factor);
                 rejected_last = true;
