@@ -58,18 +58,20 @@ pub fn claims(with: &Run, without: &Run, t_end: f64) -> Vec<Claim> {
     let (e1, e2) = (with.col("e1"), with.col("e2"));
     let norm = |k: usize| e1[k].hypot(e2[k]);
     let tail_start = 0.9 * t_end;
-    let tail = ks
+    let tail_samples: Vec<f64> = ks
         .iter()
         .filter(|&&k| t[k] >= tail_start)
         .map(|&k| norm(k))
-        .fold(0.0, f64::max);
+        .collect();
+    let tail = tail_samples.iter().copied().fold(0.0, f64::max);
     let overall = ks.iter().map(|&k| norm(k)).fold(0.0, f64::max);
     rows.push(Claim {
         paper: "the tracking error goes to zero (Fig. 3)".into(),
-        measured: format!(
-            "max ‖e‖ over [{tail_start:.0}, {t_end:.0}] s = {tail:.3e} m; over the window {overall:.3e} m{}",
-            note(with)
-        ),
+        measured: if tail_samples.is_empty() {
+            format!("no samples in [{tail_start:.0}, {t_end:.0}] s; max ‖e‖ before = {overall:.3e} m{}", note(with))
+        } else {
+            format!("max ‖e‖ over [{tail_start:.0}, {t_end:.0}] s = {tail:.3e} m; over the window {overall:.3e} m{}", note(with))
+        },
         reproduced: reached(with) && tail < TRACKING_THRESHOLD && tail < 0.1 * overall.max(1e-300),
     });
 

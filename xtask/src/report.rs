@@ -96,6 +96,7 @@ pub fn write(o: &Options, pairs: &[(String, Run, Run)], t1: f64) -> Result<bool,
         md.push_str(&fmt_run_row(a));
         md.push_str(&fmt_run_row(b));
     }
+    md.push_str("\nA run that stops on its step budget has entered a transient in which ‖z‖ and the torque grow by an order of magnitude within milliseconds; the explicit integrator can follow it only with steps below 1e-5 s. In development the stop times were the same for every rtol from 1e-6 to 1e-10 and the identities hold up to them, so the transient belongs to the closed loop's solution, not to the integration; whether it is a finite-time escape or a fast transient a stiff integrator would pass is not settled. A plausible mechanism: with θ̇ ≈ c − z/α once y and p have decayed, the Coriolis terms of Y_f φ̃ make ż grow with z²·M⁻¹C(φ̃)/α, and the paper's arm has a small true inertia (λ_min(M) down to 0.0027 kg·m²); the paper's boundedness argument (Appendix C) takes z ∈ L∞ from V̇1 = −½zᵀz, which gives only z ∈ L2.\n");
     md.push_str("\nEvery run is recorded every 0.01 s in `<run>.csv` (columns: t, θ, θ̇, x, x_d, e, β, y_a, φ̂, ‖z‖, y, ‖p‖, ‖τ_f − Y_f φ‖, τ, V1, ∫zᵀz, λ_min(M̂), σ_min(J), h(φ̂), projection weight).\n");
 
     let mut all_hold = true;
