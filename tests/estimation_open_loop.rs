@@ -202,7 +202,7 @@ fn c3_lyapunov_decrease_equals_half_integral_of_z_squared() {
 }
 
 #[test]
-#[ignore = "slow: about a minute in release (the early least-squares dynamics are stiff, |W|^2 ~ 1e6 with Gamma(0) = I); run with `cargo test --release --test estimation_open_loop -- --ignored`"
+#[ignore = "slow: about a minute in release (the early least-squares dynamics are stiff, |W|^2 ~ 1e6 with Gamma(0) = I); run with `cargo test --release --test estimation_open_loop -- --ignored`"]
 fn least_squares_converges_gradient_law_beside_it() {
     let t1 = 40.0;
     let mut errors = Vec::new();
@@ -221,7 +221,9 @@ fn least_squares_converges_gradient_law_beside_it() {
         }
         let checkpoints: Vec<f64> = samples
             .iter()
-            .filter(|(t, _)| *t > 0.0 && ((t % 10.0).abs() < 1e-9 || (t % 10.0 - 10.0).abs() < 1e-9))
+            .filter(|(t, _)| {
+                *t > 0.0 && ((t % 10.0).abs() < 1e-9 || (t % 10.0 - 10.0).abs() < 1e-9)
+            })
             .map(|(_, y)| err(y))
             .collect();
         assert!(
@@ -232,8 +234,17 @@ fn least_squares_converges_gradient_law_beside_it() {
     }
     // Measured (release, rtol 1e-8): least squares 6.4 %, 3.5 %, 2.7 %, 2.2 % at
     // 10, 20, 30, 40 s; the gradient law 11 %, 8.2 %, 6.9 %, 5.6 %.
-    assert!(errors[0] < 0.03, "least squares after {t1} s: {:e}", errors[0]);
-    assert!(errors[0] < 0.5 * errors[1], "least squares {:e} vs gradient {:e}", errors[0], errors[1]);
+    assert!(
+        errors[0] < 0.03,
+        "least squares after {t1} s: {:e}",
+        errors[0]
+    );
+    assert!(
+        errors[0] < 0.5 * errors[1],
+        "least squares {:e} vs gradient {:e}",
+        errors[0],
+        errors[1]
+    );
 }
 
 #[test]
