@@ -1,6 +1,6 @@
 //! Controller gains, validated at construction.
 
-use crate::ControlError;
+use crate::{ControlError, check_sub_task_gains};
 
 /// The gains of the task-space, null-space and sub-task laws (section 4–6 of
 /// Tatlicioglu et al. 2009). Build with [`Gains::new`], which validates them.
@@ -45,7 +45,6 @@ impl Gains {
             ("sigma1", sigma1),
             ("sigma2", sigma2),
             ("k_n", k_n),
-            ("k_y", k_y),
             ("delta", delta),
         ];
         for (name, value) in positive {
@@ -57,13 +56,7 @@ impl Gains {
                 });
             }
         }
-        if !(k_s.is_finite() && k_s >= 0.0) {
-            return Err(ControlError::InvalidGain {
-                name: "k_s",
-                value: k_s,
-                rule: "finite and >= 0",
-            });
-        }
+        check_sub_task_gains(k_y, k_s)?;
         Ok(Self {
             alpha,
             sigma1,
