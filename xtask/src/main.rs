@@ -112,7 +112,16 @@ fn reproduce(o: &Options) -> Result<bool, String> {
     if !ok {
         eprintln!("a closed-loop identity exceeded its tolerance: see report.md");
     }
-    Ok(ok)
+    let mut failed = false;
+    for (_, with, without) in &pairs {
+        for r in [with, without] {
+            if runs::failed(r) {
+                eprintln!("run {} failed: {}", r.name, runs::stop_reason(r));
+                failed = true;
+            }
+        }
+    }
+    Ok(ok && !failed)
 }
 
 /// Copies the PNG figures and report.md from `out` to `docs`.

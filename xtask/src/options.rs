@@ -60,12 +60,14 @@ Options:
   --no-docs                   do not refresh those copies
   -h, --help                  this text
 
-Exit status: 0 when every run was carried out and every closed-loop identity
-held to its tolerance on the samples recorded; 1 otherwise (an identity
-residual above tolerance, a failure to write, a bad option). A run whose
-solution stops (escapes, leaves the admissible region) is a result: it is
-reported with its time and cause, and marks the claims it affects as not
-reproduced.";
+Exit status: 1 when a run fails (the controller or the plant returns an
+error: singular J, M-hat not invertible, an estimate leaving the admissible
+set; or the state becomes non-finite), when a closed-loop identity exceeds its
+tolerance on the samples recorded, or on a bad option or a failure to write;
+0 otherwise. A run that ends on its step budget (the adaptive step shrinking
+without end as the solution enters a fast transient) is a result, not a
+failure: it is reported with its time, and the claims it cannot reach are
+marked not reproduced.";
 
 /// Parses `args` (without the program name and the `reproduce` word).
 pub fn parse(args: &[String]) -> Result<Option<Options>, String> {

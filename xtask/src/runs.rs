@@ -1,7 +1,7 @@
 //! The runs of the reproduction and what is measured on them.
 
 use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop, true_parameters};
-use selfmotion::sim::{Dopri5Options, Recording, Table, simulate};
+use selfmotion::sim::{Dopri5Options, Recording, SimError, Table, simulate};
 use std::time::{Duration, Instant};
 
 /// Sample interval of the recordings (s).
@@ -76,6 +76,17 @@ pub fn run(
         recording,
         elapsed: start.elapsed(),
     })
+}
+
+/// Whether a run failed: the loop returned an error or its state became
+/// non-finite. Ending on the step budget or a step-size underflow (the
+/// solution entering a transient the explicit integrator cannot follow) is a
+/// result, not a failure.
+pub fn failed(run: &Run) -> bool {
+    matches!(
+        run.recording.failure,
+        Some(SimError::System { .. } | SimError::Callback { .. } | SimError::NonFiniteState { .. })
+    )
 }
 
 /// Why a run stopped, in words (empty if it completed).
