@@ -23,7 +23,12 @@ const DT: f64 = 0.002;
 const DTHETA0: [f64; 3] = [0.05, 0.1, -0.1];
 /// The shortest inactive stretch of the projection (s) a completed run must
 /// have: a fifth of the run.
-const LONG_STRETCH: f64 = 0.2 * T1;
+/// The (C3) balance must be checked over at least this much time with the
+/// projection inactive. Since the information rate is scaled by the
+/// boundary-layer weight c throughout the layer (whatever the update's
+/// direction), the projection counts as active whenever h(φ̂) < ε, which the
+/// α = 2 runs visit; their longest inactive stretch is then about 1.4 s.
+const LONG_STRETCH: f64 = 0.1 * T1;
 
 /// One run of the paper's loop and the options it used.
 struct Run {
@@ -130,35 +135,43 @@ fn lyapunov_balance_c3_holds_while_projection_inactive() {
 }
 
 /// Finding (not a property of the paper): from φ̂(t0) = ½ φ, Γ(t0) = I, the
-/// paper's loop cannot be integrated past t ≈ 1.70 s (k_s = 2) or t ≈ 0.92 s
-/// (k_s = 0): the step size collapses and the run stops with a failure, at a
-/// time that does not move with the step budget. With k_s = 2 the joint rates
-/// and torques blow up at that time; with k_s = 0 they stay small while
-/// h(φ̂) sits on 0 (the admissible set's boundary). Every sample recorded
-/// before the stop satisfies the four identities.
+/// paper's loop with the sub-task (k_s = 2) cannot be integrated past
+/// t ≈ 1.72 s: the joint rates and torques blow up there and the step size
+/// collapses, at a time that does not move with the step budget. Without the
+/// sub-task (k_s = 0) the run completes (it used to stall on the admissible
+/// set's boundary while the projection switched the information rate on and
+/// off; the rate is now continuous). Every sample recorded satisfies the four
+/// identities.
 #[test]
-fn half_estimate_run_stops_early_and_identities_hold_before() {
-    for k_s in [2.0, 0.0] {
-        let stop = |max_steps| {
-            let integrator = Dopri5Options {
-                max_steps,
-                ..common::options()
-            };
-            let run = Run::new(options(1.0, k_s, [0.0; 3], 0.5), 3.0, integrator);
-            let failure = run.recording.failure.as_ref().map(ToString::to_string);
-            assert!(failure.is_some(), "{}: expected a stop", run.label());
-            eprintln!("[{}] stopped: {}", run.label(), failure.unwrap_or_default());
-            run
+fn half_estimate_run_stops_early_with_the_sub_task_and_identities_hold() {
+    let stop = |max_steps| {
+        let integrator = Dopri5Options {
+            max_steps,
+            ..common::options()
         };
-        let run = stop(3000);
-        let end = end_time(&run.recording);
-        // Twice the budget reaches no further: the steps pile up at one time.
-        let end_more = end_time(&stop(6000).recording);
-        assert!(
-            (end - end_more).abs() <= DT,
-            "stops at {end} and {end_more} s"
-        );
-        assert!(end < 2.0, "{}: stopped at {end} s", run.label());
+        let run = Run::new(options(1.0, 2.0, [0.0; 3], 0.5), 3.0, integrator);
+        let failure = run.recording.failure.as_ref().map(ToString::to_string);
+        assert!(failure.is_some(), "{}: expected a stop", run.label());
+        eprintln!("[{}] stopped: {}", run.label(), failure.unwrap_or_default());
+        run
+    };
+    let run = stop(3000);
+    let end = end_time(&run.recording);
+    // Twice the budget reaches no further: the steps pile up at one time.
+    let end_more = end_time(&stop(6000).recording);
+    assert!(
+        (end - end_more).abs() <= DT,
+        "stops at {end} and {end_more} s"
+    );
+    assert!(end < 2.0, "{}: stopped at {end} s", run.label());
+    let without = Run::new(options(1.0, 0.0, [0.0; 3], 0.5), 3.0, common::options());
+    assert!(
+        without.recording.completed(),
+        "{}: {:?}",
+        without.label(),
+        without.recording.failure
+    );
+    for run in [&run, &without] {
         let label = run.label();
         let r = &run.recording;
         common::assert_filter_identity(&label, r, 3);
