@@ -44,6 +44,14 @@ pub enum ModelError {
         /// The rule it breaks (for example `"must be > 0"`).
         why: &'static str,
     },
+    /// An iterative routine stopped at its iteration bound before converging.
+    #[error("{what} did not converge in {iterations} iterations")]
+    NoConvergence {
+        /// The routine (for example `"symmetric eigenvalues (Jacobi)"`).
+        what: &'static str,
+        /// Iterations (sweeps) performed.
+        iterations: usize,
+    },
     /// The model needs more joints than were given.
     #[error("a {what} needs at least {min} joints, got {got}")]
     TooFewJoints {

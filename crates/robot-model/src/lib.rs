@@ -66,6 +66,7 @@ mod dynamics;
 mod error;
 mod paper_arm;
 mod planar_arm;
+pub mod symmetric_eigen;
 
 pub use certificate::InertiaCertificate;
 pub use dynamics::Dynamics;

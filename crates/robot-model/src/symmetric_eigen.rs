@@ -1,0 +1,217 @@
+//! Eigenvalues (and optionally eigenvectors) of a small dense symmetric matrix
+//! by cyclic Jacobi rotations, on caller-provided buffers and without
+//! allocation.
+//!
+//! Shared by the upper layers wherever a small symmetric spectrum is needed
+//! every evaluation: `λ_min(JJᵀ)` for the singularity test of Remark 2,
+//! `λ_min` and its eigenvector of the inertia-certificate blocks (Remark 4),
+//! and `λ_min(M̂)` for the controller's diagnostics. For the sizes met there
+//! (k ≤ 8) it is several times faster than a general tridiagonal-QR EVD,
+//! whose fixed per-call cost dominates at that size.
+//!
+//! **Method.** Each rotation `A ← Rᵀ A R` in a plane `(p, q)` zeroes `a_pq`;
+//! a sweep visits every pair `p < q` once. With accumulated rotations
+//! `V ← V R` the columns of `V` end as the eigenvectors. Sweeps stop once
+//! `off(A)² = Σ_{i≠j} a_ij² ≤ ε² ‖A‖_F²` (ε the f64 machine epsilon).
+//!
+//! **Accuracy.** At the stop, by Weyl's inequality each diagonal entry lies
+//! within `off(A) ≤ ε ‖A‖_F` of an eigenvalue; with the rounding of the
+//! rotations each eigenvalue is accurate to a small multiple of `ε ‖A‖_F`
+//! (absolute; tiny eigenvalues are not resolved to relative accuracy). The
+//! eigenvectors are orthonormal to a small multiple of `ε` and satisfy
+//! `‖A v − λ v‖ ≲ ε ‖A‖_F`; eigenvectors of (nearly) repeated eigenvalues are
+//! an orthonormal basis of their eigenspace, not individually determined.
+//!
+//! **Sweep bound.** Convergence of the cyclic method is ultimately quadratic;
+//! for k ≤ 8 it stops after at most about 10 sweeps. [`MAX_SWEEPS`] bounds the
+//! work; exceeding it is reported as [`ModelError::NoConvergence`].
+
+use crate::ModelError;
+use crate::check::check_shape;
+use faer::{ColMut, MatMut};
+
+/// Upper bound on the Jacobi sweeps of [`eigen_in_place`]; convergence is
+/// quadratic and k ≤ 8 needs fewer than about 10.
+pub const MAX_SWEEPS: usize = 30;
+
+/// Entries whose largest magnitude lies outside `[2⁻⁵⁰⁰, 2⁵⁰⁰]` are rescaled by
+/// an exact power of two first, so that `‖A‖_F²` neither overflows nor
+/// underflows.
+const SAFE_EXPONENT: i32 = 500;
+
+/// Overwrites `values` (k) with the eigenvalues of the symmetric `a` (k×k) in
+/// ascending order and, if given, `vectors` (k×k) with matching orthonormal
+/// eigenvectors as columns: `A vⱼ = λⱼ vⱼ`. Returns the number of sweeps used.
+///
+/// Only the lower triangle of `a` is read; all of `a` is overwritten (it ends
+/// nearly diagonal). Accuracy: each eigenvalue to a small multiple of
+/// `ε ‖A‖_F` ([module docs](self)). Units: those of `a` for the eigenvalues;
+/// the eigenvectors are unit vectors.
+///
+/// # Errors
+/// [`ModelError::Dimension`] if `a` is not square or `values`/`vectors` do not
+/// match it; [`ModelError::NonFinite`] for a NaN or infinity in the lower
+/// triangle of `a`; [`ModelError::NoConvergence`] after [`MAX_SWEEPS`] sweeps
+/// (not observed for finite input). On error the outputs are unspecified.
+pub fn eigen_in_place(
+    mut a: MatMut<'_, f64>,
+    mut values: ColMut<'_, f64>,
+    mut vectors: Option<MatMut<'_, f64>>,
+) -> Result<usize, ModelError> {
+    let k = a.nrows();
+    check_shape("symmetric matrix", k, a.ncols(), k, k)?;
+    check_shape("eigenvalues", values.nrows(), 1, k, 1)?;
+    if let Some(v) = vectors.as_ref() {
+        check_shape("eigenvectors", v.nrows(), v.ncols(), k, k)?;
+    }
+    let unscale = symmetrize_and_scale(a.as_mut())?;
+    if let Some(v) = vectors.as_mut() {
+        for j in 0..k {
+            for i in 0..k {
+                v[(i, j)] = if i == j { 1.0 } else { 0.0 };
+            }
+        }
+    }
+
+    let mut total = 0.0;
+    for j in 0..k {
+        total += a[(j, j)] * a[(j, j)];
+        for i in j + 1..k {
+            total += 2.0 * a[(i, j)] * a[(i, j)];
+        }
+    }
+    let tolerance = f64::EPSILON * f64::EPSILON * total;
+    let mut sweeps = 0;
+    loop {
+        let mut off = 0.0;
+        for j in 0..k {
+            for i in j + 1..k {
+                off += 2.0 * a[(i, j)] * a[(i, j)];
+            }
+        }
+        if off <= tolerance {
+            break;
+        }
+        if sweeps == MAX_SWEEPS {
+            return Err(ModelError::NoConvergence {
+                what: "symmetric eigenvalues (Jacobi)",
+                iterations: sweeps,
+            });
+        }
+        for p in 0..k {
+            for q in p + 1..k {
+                rotate(a.as_mut(), vectors.as_mut().map(|v| v.as_mut()), p, q);
+            }
+        }
+        sweeps += 1;
+    }
+
+    for i in 0..k {
+        values[i] = a[(i, i)] * unscale;
+    }
+    sort_ascending(values, vectors);
+    Ok(sweeps)
+}
+
+/// Copies the lower triangle of `a` onto its upper one, checking finiteness,
+/// and rescales `a` by an exact power of two if its entries are extreme;
+/// returns the factor that restores the original eigenvalues.
+fn symmetrize_and_scale(mut a: MatMut<'_, f64>) -> Result<f64, ModelError> {
+    let k = a.nrows();
+    let mut largest = 0.0f64;
+    for j in 0..k {
+        for i in j..k {
+            let value = a[(i, j)];
+            if !value.is_finite() {
+                return Err(ModelError::NonFinite {
+                    what: "symmetric matrix",
+                    index: j * k + i,
+                    value,
+                });
+            }
+            largest = largest.max(value.abs());
+            a[(j, i)] = value;
+        }
+    }
+    let lo = 2f64.powi(-SAFE_EXPONENT);
+    if largest == 0.0 || (lo..=1.0 / lo).contains(&largest) {
+        return Ok(1.0);
+    }
+    // 2^e ≤ largest < 2^(e+1); scaling by 2^-e is exact (barring underflow of
+    // entries ~2^-1000 below the largest, which cannot affect the result).
+    let exponent = (largest.log2().floor() as i32).clamp(-1000, 1000);
+    let scale = 2f64.powi(-exponent);
+    for j in 0..k {
+        for i in 0..k {
+            a[(i, j)] *= scale;
+        }
+    }
+    Ok(2f64.powi(exponent))
+}
+
+/// One Jacobi rotation `A ← Rᵀ A R` (and `V ← V R`) in the (p, q) plane that
+/// zeroes `a_pq` and `a_qp` of the symmetric `a`.
+fn rotate(mut a: MatMut<'_, f64>, vectors: Option<MatMut<'_, f64>>, p: usize, q: usize) {
+    let apq = a[(p, q)];
+    if apq == 0.0 {
+        return;
+    }
+    // t = tan of the rotation angle, the smaller root of t² + 2θt − 1 = 0;
+    // for huge θ, t ≈ 1/(2θ) (θ² would overflow).
+    let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
+    let t = if theta.abs() > 1e150 {
+        0.5 / theta
+    } else {
+        theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
+    };
+    let c = 1.0 / (t * t + 1.0).sqrt();
+    let s = t * c;
+    for r in 0..a.nrows() {
+        if r != p && r != q {
+            let arp = a[(r, p)];
+            let arq = a[(r, q)];
+            a[(r, p)] = c * arp - s * arq;
+            a[(r, q)] = s * arp + c * arq;
+            a[(p, r)] = a[(r, p)];
+            a[(q, r)] = a[(r, q)];
+        }
+    }
+    a[(p, p)] -= t * apq;
+    a[(q, q)] += t * apq;
+    a[(p, q)] = 0.0;
+    a[(q, p)] = 0.0;
+    if let Some(mut v) = vectors {
+        for r in 0..v.nrows() {
+            let vrp = v[(r, p)];
+            let vrq = v[(r, q)];
+            v[(r, p)] = c * vrp - s * vrq;
+            v[(r, q)] = s * vrp + c * vrq;
+        }
+    }
+}
+
+/// Sorts `values` ascending (selection sort: k is small), permuting the
+/// columns of `vectors` alike.
+fn sort_ascending(mut values: ColMut<'_, f64>, mut vectors: Option<MatMut<'_, f64>>) {
+    let k = values.nrows();
+    for i in 0..k {
+        let mut smallest = i;
+        for j in i + 1..k {
+            if values[j] < values[smallest] {
+                smallest = j;
+            }
+        }
+        if smallest != i {
+            let value = values[i];
+            values[i] = values[smallest];
+            values[smallest] = value;
+            if let Some(v) = vectors.as_mut() {
+                for r in 0..k {
+                    let entry = v[(r, i)];
+                    v[(r, i)] = v[(r, smallest)];
+                    v[(r, smallest)] = entry;
+                }
+            }
+        }
+    }
+}
