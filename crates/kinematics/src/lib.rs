@@ -47,7 +47,6 @@ mod cholesky;
 mod error;
 mod planar;
 mod redundancy;
-mod symmetric_eigen;
 mod task_map;
 
 pub use error::KinematicsError;

@@ -2,9 +2,10 @@
 //! derivative, the null-space projector `I − J⁺J`, `J_φ` (eq. 14) and
 //! `d/dt(J⁺J)` (eq. 13), with the singularity test of Remark 2.
 
-use crate::{KinematicsError, cholesky, symmetric_eigen};
-use faer::{Mat, MatMut, MatRef};
+use crate::{KinematicsError, cholesky};
+use faer::{Col, Mat, MatMut, MatRef};
 use selfmotion_model::check::check_mat;
+use selfmotion_model::symmetric_eigen::eigen_in_place;
 
 /// Preallocated redundancy resolution for an m×n Jacobian (`n > m ≥ 1`):
 /// [`Redundancy::update`] takes `(J, J̇)` and computes, without allocating,
@@ -29,6 +30,8 @@ pub struct Redundancy {
     gram: Mat<f64>,
     /// Copy of `JJᵀ` consumed by the eigenvalue routine, m×m.
     eigen_scratch: Mat<f64>,
+    /// Eigenvalues of `JJᵀ`, ascending, m.
+    eigenvalues: Col<f64>,
     /// m×m scratch: `J J̇ᵀ`, then `J̇ J⁺`.
     small: Mat<f64>,
     /// m×n scratch: right-hand sides solved with `JJᵀ`.
@@ -62,6 +65,7 @@ impl Redundancy {
             sigma_min: 0.0,
             gram: Mat::zeros(m, m),
             eigen_scratch: Mat::zeros(m, m),
+            eigenvalues: Col::zeros(m),
             small: Mat::zeros(m, m),
             solved: Mat::zeros(m, n),
             projected_rate_t: Mat::zeros(n, m),
@@ -112,7 +116,8 @@ impl Redundancy {
     ///
     /// # Errors
     /// [`KinematicsError::InvalidBound`] unless `δ` is finite and > 0;
-    /// [`KinematicsError::Argument`] for wrong sizes or non-finite entries;
+    /// [`KinematicsError::Argument`] for wrong sizes or non-finite entries (or
+    /// if the Jacobi eigenvalues of `JJᵀ` do not converge);
     /// [`KinematicsError::Singular`] naming `σ_min(J)` and `δ` when
     /// `σ_min(J) < δ`. On error nothing is changed.
     pub fn update(
@@ -131,7 +136,8 @@ impl Redundancy {
         // Singularity test on A = JJᵀ, before anything is overwritten but A.
         product(self.gram.as_mut(), false, J, J.transpose(), 1.0);
         self.eigen_scratch.copy_from(&self.gram);
-        let lambda_min = symmetric_eigen::min_eigenvalue_in_place(self.eigen_scratch.as_mut());
+        eigen_in_place(self.eigen_scratch.as_mut(), self.eigenvalues.as_mut(), None)?;
+        let lambda_min = self.eigenvalues[0];
         let sigma_min = lambda_min.max(0.0).sqrt();
         if sigma_min < delta {
             return Err(KinematicsError::Singular { sigma_min, delta });
