@@ -1,58 +1,64 @@
-//! Preallocated symmetric eigenvalue decomposition (faer's self-adjoint EVD).
+//! Preallocated symmetric eigen-decomposition: the Jacobi routine of
+//! [`selfmotion_model::symmetric_eigen`] with its buffers owned.
 
 use crate::EstimationError;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::evd::{self, ComputeEigenvectors};
-use faer::{Col, ColRef, Mat, MatRef, Par};
+use faer::{Col, ColRef, Mat, MatRef};
+use selfmotion_model::ModelError;
+use selfmotion_model::check::check_shape;
+use selfmotion_model::symmetric_eigen::eigen_in_place;
 
 /// Eigenvalues (ascending) and eigenvectors of a symmetric `dim`×`dim` matrix,
 /// with every buffer allocated at construction.
+///
+/// Jacobi at every size: for the certificate blocks (n×n, n the joints) it is
+/// faster than faer's EVD up to n = 8 and within a factor of two at n = 16
+/// (benches/symmetric_eigen.rs), and larger arms are not in scope.
+#[derive(Debug)]
 pub(crate) struct SymmetricEigen {
+    work: Mat<f64>,
     values: Col<f64>,
     vectors: Mat<f64>,
-    buf: MemBuffer,
-}
-
-impl core::fmt::Debug for SymmetricEigen {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.debug_struct("SymmetricEigen")
-            .field("values", &self.values)
-            .finish_non_exhaustive()
-    }
 }
 
 impl SymmetricEigen {
     /// Buffers for `dim`×`dim` matrices.
     pub(crate) fn new(dim: usize) -> Self {
-        let req = evd::self_adjoint_evd_scratch::<f64>(
-            dim,
-            ComputeEigenvectors::Yes,
-            Par::Seq,
-            Default::default(),
-        );
         Self {
+            work: Mat::zeros(dim, dim),
             values: Col::zeros(dim),
             vectors: Mat::zeros(dim, dim),
-            buf: MemBuffer::new(req),
         }
     }
 
     /// Decomposes `a` (only its lower triangle is read); `what` names it in errors.
+    ///
+    /// # Errors
+    /// [`EstimationError::EigenNoConvergence`] naming `what`;
+    /// [`EstimationError::Model`] for a wrong size or non-finite entry.
     pub(crate) fn compute(
         &mut self,
         a: MatRef<'_, f64>,
         what: &'static str,
     ) -> Result<(), EstimationError> {
-        let stack = MemStack::new(&mut self.buf);
-        evd::self_adjoint_evd(
-            a,
-            self.values.as_diagonal_mut(),
+        check_shape(
+            what,
+            a.nrows(),
+            a.ncols(),
+            self.work.nrows(),
+            self.work.ncols(),
+        )?;
+        self.work.copy_from(a);
+        match eigen_in_place(
+            self.work.as_mut(),
+            self.values.as_mut(),
             Some(self.vectors.as_mut()),
-            Par::Seq,
-            stack,
-            Default::default(),
-        )
-        .map_err(|_| EstimationError::EigenNoConvergence { what })
+        ) {
+            Ok(_) => Ok(()),
+            Err(ModelError::NoConvergence { .. }) => {
+                Err(EstimationError::EigenNoConvergence { what })
+            }
+            Err(e) => Err(e.into()),
+        }
     }
 
     /// The smallest eigenvalue of the last decomposed matrix.
