@@ -2,16 +2,15 @@
 //! laws, sub-task, λ_min(M̂) diagnostic) for the paper's arm (n = 3, m = 2,
 //! joint limits) and a 7-link horizontal arm with tip pose (m = 3, joint limits),
 //! and, to see which part dominates, the estimator's evaluation alone and
-//! the eigenvalue decomposition behind the `λ_min(M̂)` diagnostic alone.
+//! the Jacobi eigenvalues behind the `λ_min(M̂)` diagnostic alone.
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::evd::{self, ComputeEigenvectors};
-use faer::{Col, Mat, Par};
+use faer::{Col, Mat};
 use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits, Reference, SubTask};
 use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings};
 use selfmotion_kinematics::{PlanarTask, PlanarTaskMap, TaskMap};
+use selfmotion_model::symmetric_eigen::eigen_in_place;
 use selfmotion_model::{Dynamics, InertiaCertificate, PaperArm, PlanarArm, PlanarLink, Plane};
 use std::hint::black_box;
 
@@ -89,24 +88,12 @@ fn bench_step<D: Dynamics, T: TaskMap, S: SubTask>(
     });
 
     let m_hat = ctl.estimator().estimated_inertia().to_owned();
+    let mut work = m_hat.clone();
     let mut eigenvalues = Col::<f64>::zeros(n);
-    let mut buf = MemBuffer::new(evd::self_adjoint_evd_scratch::<f64>(
-        n,
-        ComputeEigenvectors::No,
-        Par::Seq,
-        Default::default(),
-    ));
-    group.bench_function("part: eigenvalues of M_hat (faer EVD)", |b| {
+    group.bench_function("part: eigenvalues of M_hat (Jacobi)", |b| {
         b.iter(|| {
-            evd::self_adjoint_evd(
-                black_box(m_hat.as_ref()),
-                eigenvalues.as_mut().as_diagonal_mut(),
-                None,
-                Par::Seq,
-                MemStack::new(&mut buf),
-                Default::default(),
-            )
-            .unwrap();
+            work.copy_from(black_box(&m_hat));
+            eigen_in_place(work.as_mut(), eigenvalues.as_mut(), None).unwrap();
         })
     });
     group.finish();

@@ -7,13 +7,12 @@ use crate::task_space::{
     auxiliary_error, auxiliary_input, estimation_input, filtered_error, task_input, tracking_errors,
 };
 use crate::{ControlError, Gains, SubTask, SubTaskEval, SubTaskSignals};
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::evd::{self, ComputeEigenvectors};
-use faer::{Col, ColRef, Mat, MatRef, Par};
+use faer::{Col, ColRef, Mat, MatRef};
 use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings, StateLayout, Update};
 use selfmotion_kinematics::{Redundancy, TaskMap};
 use selfmotion_model::Dynamics;
 use selfmotion_model::check::{check_col, check_shape};
+use selfmotion_model::symmetric_eigen::eigen_in_place;
 
 /// The desired task-space trajectory at one instant: `x_d`, `ẋ_d`, `ẍ_d`
 /// (m entries each; m, m/s, m/s²), assumed bounded (section 4).
@@ -109,7 +108,6 @@ struct StepBuffers {
     tau: Col<f64>,
     eigenvalues: Col<f64>,
     eigen_input: Mat<f64>,
-    eigen_buf: MemBuffer,
 }
 
 /// The adaptive controller of Tatlicioglu et al. (2009) for any model `D`,
@@ -178,12 +176,6 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             },
             set,
         )?;
-        let eigen_req = evd::self_adjoint_evd_scratch::<f64>(
-            n,
-            ComputeEigenvectors::No,
-            Par::Seq,
-            Default::default(),
-        );
         let buffers = StepBuffers {
             jacobian: Mat::zeros(m, n),
             jacobian_rate: Mat::zeros(m, n),
@@ -198,7 +190,6 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             tau: Col::zeros(n),
             eigenvalues: Col::zeros(n),
             eigen_input: Mat::zeros(n, n),
-            eigen_buf: MemBuffer::new(eigen_req),
         };
         Ok(Self {
             model_ws: model.workspace(),
@@ -465,17 +456,11 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
 
         // Smallest eigenvalue of M̂ (diagnostic).
         b.eigen_input.copy_from(est.estimated_inertia());
-        evd::self_adjoint_evd(
-            b.eigen_input.as_ref(),
-            b.eigenvalues.as_mut().as_diagonal_mut(),
-            None,
-            Par::Seq,
-            MemStack::new(&mut b.eigen_buf),
-            Default::default(),
-        )
-        .map_err(|_| ControlError::NonFiniteSignal {
-            what: "eigenvalues of M_hat",
-            value: f64::NAN,
+        eigen_in_place(b.eigen_input.as_mut(), b.eigenvalues.as_mut(), None).map_err(|_| {
+            ControlError::NonFiniteSignal {
+                what: "eigenvalues of M_hat",
+                value: f64::NAN,
+            }
         })?;
         d.mhat_min_eig = b.eigenvalues[0];
 
