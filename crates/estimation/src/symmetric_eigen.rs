@@ -10,9 +10,10 @@ use selfmotion_model::symmetric_eigen::eigen_in_place;
 /// Eigenvalues (ascending) and eigenvectors of a symmetric `dim`×`dim` matrix,
 /// with every buffer allocated at construction.
 ///
-/// Jacobi at every size: for the certificate blocks (n×n, n the joints) it is
-/// faster than faer's EVD up to n = 8 and within a factor of two at n = 16
-/// (benches/symmetric_eigen.rs), and larger arms are not in scope.
+/// Jacobi at every size. Measured (benches/symmetric_eigen.rs, with vectors):
+/// 0.35 µs against faer's 1.1 µs at n = 3 (the paper's arm), but 6.5 against
+/// 4.1 µs at n = 8 and 48 against 8.6 µs at n = 16, so for arms of more than
+/// a few joints faer's EVD is the faster choice (not yet switched).
 #[derive(Debug)]
 pub(crate) struct SymmetricEigen {
     work: Mat<f64>,
