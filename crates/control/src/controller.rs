@@ -12,7 +12,7 @@ use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings, StateLa
 use selfmotion_kinematics::{Redundancy, TaskMap};
 use selfmotion_model::Dynamics;
 use selfmotion_model::check::{check_col, check_shape};
-use selfmotion_model::symmetric_eigen::eigen_in_place;
+use selfmotion_model::symmetric_eigen::SymmetricEigen;
 
 /// The desired task-space trajectory at one instant: `x_d`, `ẋ_d`, `ẍ_d`
 /// (m entries each; m, m/s, m/s²), assumed bounded (section 4).
@@ -106,8 +106,7 @@ struct StepBuffers {
     mhat_rate_z: Col<f64>,
     inertia_scratch: Mat<f64>,
     tau: Col<f64>,
-    eigenvalues: Col<f64>,
-    eigen_input: Mat<f64>,
+    eigen: SymmetricEigen,
 }
 
 /// The adaptive controller of Tatlicioglu et al. (2009) for any model `D`,
@@ -188,8 +187,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             mhat_rate_z: Col::zeros(n),
             inertia_scratch: Mat::zeros(n, n),
             tau: Col::zeros(n),
-            eigenvalues: Col::zeros(n),
-            eigen_input: Mat::zeros(n, n),
+            eigen: SymmetricEigen::new(n, false),
         };
         Ok(Self {
             model_ws: model.workspace(),
@@ -455,14 +453,8 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         }
 
         // Smallest eigenvalue of M̂ (diagnostic).
-        b.eigen_input.copy_from(est.estimated_inertia());
-        eigen_in_place(b.eigen_input.as_mut(), b.eigenvalues.as_mut(), None).map_err(|_| {
-            ControlError::NonFiniteSignal {
-                what: "eigenvalues of M_hat",
-                value: f64::NAN,
-            }
-        })?;
-        d.mhat_min_eig = b.eigenvalues[0];
+        b.eigen.compute(est.estimated_inertia())?;
+        d.mhat_min_eig = b.eigen.values()[0];
 
         self.estimator
             .write_derivative(b.tau.as_ref(), state, dstate)?;

@@ -28,7 +28,9 @@
 
 use crate::ModelError;
 use crate::check::check_shape;
-use faer::{ColMut, MatMut};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd::{self, ComputeEigenvectors};
+use faer::{Col, ColMut, ColRef, Mat, MatMut, MatRef, Par};
 
 /// Upper bound on the Jacobi sweeps of [`eigen_in_place`]; convergence is
 /// quadratic and k ≤ 8 needs fewer than about 10.
@@ -213,5 +215,106 @@ fn sort_ascending(mut values: ColMut<'_, f64>, mut vectors: Option<MatMut<'_, f6
                 }
             }
         }
+    }
+}
+
+/// Largest dimension at which [`SymmetricEigen`] uses the Jacobi routine;
+/// above it, faer's self-adjoint EVD. Measured here (benches/symmetric_eigen.rs,
+/// eigenvalues and vectors): Jacobi 0.35 µs against faer's 1.1 µs at 3×3, but
+/// 6.5 against 4.1 µs at 8×8 and 48 against 8.6 µs at 16×16.
+pub const JACOBI_MAX_DIM: usize = 4;
+
+/// A symmetric eigen-decomposition of a fixed size with every buffer owned:
+/// [`eigen_in_place`] up to [`JACOBI_MAX_DIM`], faer's self-adjoint EVD
+/// (scratch allocated here) above. [`SymmetricEigen::compute`] allocates nothing.
+pub struct SymmetricEigen {
+    work: Mat<f64>,
+    values: Col<f64>,
+    vectors: Option<Mat<f64>>,
+    faer_scratch: Option<MemBuffer>,
+}
+
+impl std::fmt::Debug for SymmetricEigen {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SymmetricEigen")
+            .field("dim", &self.values.nrows())
+            .field("vectors", &self.vectors.is_some())
+            .finish_non_exhaustive()
+    }
+}
+
+impl SymmetricEigen {
+    /// Buffers for `dim`×`dim` matrices; eigenvectors too if `with_vectors`.
+    #[must_use]
+    pub fn new(dim: usize, with_vectors: bool) -> Self {
+        let faer_scratch = (dim > JACOBI_MAX_DIM).then(|| {
+            let compute = if with_vectors {
+                ComputeEigenvectors::Yes
+            } else {
+                ComputeEigenvectors::No
+            };
+            MemBuffer::new(evd::self_adjoint_evd_scratch::<f64>(
+                dim,
+                compute,
+                Par::Seq,
+                Default::default(),
+            ))
+        });
+        Self {
+            work: Mat::zeros(dim, dim),
+            values: Col::zeros(dim),
+            vectors: with_vectors.then(|| Mat::zeros(dim, dim)),
+            faer_scratch,
+        }
+    }
+
+    /// Decomposes the symmetric `a` (only its lower triangle is read):
+    /// eigenvalues ascending in [`SymmetricEigen::values`], unit eigenvectors
+    /// as the columns of [`SymmetricEigen::vectors`] (if asked for).
+    ///
+    /// # Errors
+    /// A wrong size or a non-finite entry; [`ModelError::NoConvergence`].
+    pub fn compute(&mut self, a: MatRef<'_, f64>) -> Result<(), ModelError> {
+        let dim = self.values.nrows();
+        check_shape("symmetric matrix", a.nrows(), a.ncols(), dim, dim)?;
+        match &mut self.faer_scratch {
+            None => {
+                self.work.copy_from(a);
+                eigen_in_place(
+                    self.work.as_mut(),
+                    self.values.as_mut(),
+                    self.vectors.as_mut().map(Mat::as_mut),
+                )?;
+            }
+            Some(buf) => {
+                crate::check::check_mat("symmetric matrix", a, dim, dim)?;
+                evd::self_adjoint_evd(
+                    a,
+                    self.values.as_mut().as_diagonal_mut(),
+                    self.vectors.as_mut().map(Mat::as_mut),
+                    Par::Seq,
+                    MemStack::new(buf),
+                    Default::default(),
+                )
+                .map_err(|_| ModelError::NoConvergence {
+                    what: "symmetric eigenvalues (faer EVD)",
+                    iterations: 0,
+                })?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The eigenvalues of the last decomposition, ascending.
+    #[must_use]
+    pub fn values(&self) -> ColRef<'_, f64> {
+        self.values.as_ref()
+    }
+
+    /// The unit eigenvectors of the last decomposition (columns, in the order
+    /// of [`SymmetricEigen::values`]); `None` if built without them.
+    #[must_use]
+    pub fn vectors(&self) -> Option<MatRef<'_, f64>> {
+        self.vectors.as_ref().map(Mat::as_ref)
     }
 }

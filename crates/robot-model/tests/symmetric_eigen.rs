@@ -4,7 +4,7 @@
 use faer::{Col, Mat, Side};
 use proptest::prelude::*;
 use selfmotion_model::ModelError;
-use selfmotion_model::symmetric_eigen::eigen_in_place;
+use selfmotion_model::symmetric_eigen::{JACOBI_MAX_DIM, SymmetricEigen, eigen_in_place};
 
 /// Sweeps observed to suffice for k ≤ 8 (the documented bound).
 const SWEEP_BOUND: usize = 10;
@@ -208,4 +208,43 @@ fn decomposition_does_not_allocate() {
         eigen_in_place(work.as_mut(), values.as_mut(), None).unwrap();
     });
     assert_eq!(info.count_total, 0);
+}
+
+proptest! {
+    /// The owned solver gives the same decomposition on both of its paths
+    /// (Jacobi up to JACOBI_MAX_DIM, faer's EVD above), and its eigenvalues
+    /// match faer's dense ones (sizes 1–8 straddle JACOBI_MAX_DIM = 4).
+    #[test]
+    fn owned_solver_matches_faer_on_both_paths(a in symmetric()) {
+        let k = a.nrows();
+        let mut solver = SymmetricEigen::new(k, true);
+        solver.compute(a.as_ref()).unwrap();
+        let values = solver.values().to_owned();
+        let vectors = solver.vectors().unwrap().to_owned();
+        assert_decomposition(&a, &values, &vectors)?;
+        let reference = a.self_adjoint_eigenvalues(Side::Lower).unwrap();
+        for i in 0..k {
+            prop_assert!((values[i] - reference[i]).abs() <= 1e-12 * a.norm_l2().max(1.0));
+        }
+        let mut values_only = SymmetricEigen::new(k, false);
+        values_only.compute(a.as_ref()).unwrap();
+        prop_assert!(values_only.vectors().is_none());
+        prop_assert!((values_only.values().to_owned() - &values).norm_l2() <= 1e-12 * a.norm_l2().max(1.0));
+    }
+}
+
+#[test]
+fn owned_solver_does_not_allocate_on_either_path() {
+    for k in [3, JACOBI_MAX_DIM + 3] {
+        let a = Mat::from_fn(k, k, |i, j| {
+            if i == j {
+                2.0 + i as f64
+            } else {
+                0.1 / (1.0 + (i + j) as f64)
+            }
+        });
+        let mut solver = SymmetricEigen::new(k, true);
+        let info = allocation_counter::measure(|| solver.compute(a.as_ref()).unwrap());
+        assert_eq!(info.count_total, 0, "k = {k}");
+    }
 }
