@@ -61,6 +61,7 @@
 
 mod absolute_angles;
 mod certificate;
+pub mod chain;
 pub mod check;
 mod dynamics;
 mod error;
