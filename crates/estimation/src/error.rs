@@ -89,8 +89,19 @@ pub enum EstimationError {
     /// constraint gradient vanishes (`h ≤ −μ`).
     #[error("parameter estimate outside the admissible set: h = {h:e} (must be >= 0)")]
     OutsideAdmissibleSet {
-        /// The constraint value `h(φ̂) = min_k λ_min(B_k(φ̂)) − μ`.
+        /// The constraint value `h(φ̂) = (Σ_k tr B_k(φ̂)⁻¹)⁻¹ − μ`.
         h: f64,
+    },
+    /// A block of the admissible set's certificate is not positive definite at
+    /// the estimate, where the constraint `h` is not defined: the estimate is
+    /// far outside the set (an integrator's trial stage can land there; the
+    /// step is then rejected).
+    #[error("certificate block {block} is not positive definite at the estimate (pivot {pivot})")]
+    BlockNotPositiveDefinite {
+        /// Index of the block.
+        block: usize,
+        /// The first Cholesky pivot that was not positive.
+        pivot: usize,
     },
     /// A symmetric eigenvalue decomposition did not converge.
     #[error("eigenvalue decomposition of {what} did not converge")]

@@ -459,7 +459,8 @@ impl Estimator {
         self.r_dot.as_ref()
     }
 
-    /// Constraint value `h(φ̂) = min_k λ_min(B_k(φ̂)) − μ` of the last evaluation.
+    /// Constraint value `h(φ̂) = (Σ_k tr B_k(φ̂)⁻¹)⁻¹ − μ` of the last evaluation
+    /// ([`crate::projection`]).
     pub fn constraint(&self) -> f64 {
         self.h
     }

@@ -5,19 +5,30 @@
 //! on the paper's arm (ERRATA E6), and eq. (33) has no `M̂⁻¹`. The set is built
 //! from the model's [`InertiaCertificate`]: blocks `B_k(φ) = Σᵢ φᵢ A_{k,i}`
 //! with `M(θ;φ) ⪰ scale · min_k λ_min(B_k(φ)) · I` for every `θ`. With a margin
-//! `μ > 0`,
+//! `μ > 0` and `H(φ) = (Σ_k tr B_k(φ)⁻¹)⁻¹` (the harmonic mean of all the
+//! blocks' eigenvalues, divided by their number),
 //!
 //! ```text
-//! S    = {φ : λ_min(B_k(φ)) ≥ μ for every block k}     (LMIs in φ, convex)
-//! h(φ) = min_k λ_min(B_k(φ)) − μ                       (concave, S = {h ≥ 0})
-//! ∇h   = (vᵀ A_{k,i} v)_i                              (v: unit eigenvector of the
-//!                                                      smallest eigenvalue of the
-//!                                                      minimising block k)
+//! S    = {φ : every B_k(φ) ≻ 0 and H(φ) ≥ μ}                 (convex)
+//! h(φ) = H(φ) − μ                                            (S = {h ≥ 0})
+//! ∇h   = (Σ_k tr(B_k⁻¹ A_{k,i} B_k⁻¹))_i / (Σ_k tr B_k⁻¹)²
 //! ```
 //!
-//! so on `S`, `M(θ;φ̂) ⪰ scale · μ · I` for every `θ`. `∇h` is a supergradient of
-//! the concave `h` (a gradient wherever that eigenvalue is simple), and
-//! `∇hᵀφ = λ_min(B_k(φ)) = h + μ > 0` on `S`, so `∇h ≠ 0` there.
+//! **Why this `h` and not `min_k λ_min(B_k) − μ`.** Every eigenvalue `λ` of
+//! every block satisfies `1/λ ≤ Σ tr B_k⁻¹`, so `H ≤ min_k λ_min(B_k)`
+//! (and `H ≥ min_k λ_min(B_k) / Σ_k dim B_k`): on `S`, `M(θ;φ̂) ⪰ scale · μ · I`
+//! for every `θ`, the same guarantee. `X ↦ (tr X⁻¹)⁻¹` is concave on positive
+//! definite matrices, so `h` is concave and `S` convex, as Ioannou and Sun's
+//! projection needs. Unlike `λ_min`, `H` is analytic on the positive definite
+//! cone: its gradient does not jump where two small eigenvalues cross. With
+//! `λ_min` the projection protected one eigenvalue at a time; when the two
+//! smallest eigenvalues of the paper arm's `K₀` met on the boundary (as they do
+//! when φ̂ is driven towards a scaled-down φ) the gradient switched between
+//! their eigenvectors at every step, `φ̂` slipped out of `S` (`h ≈ −1.6e-4`) and
+//! DOPRI5 stalled with steps of 3e-11 s. The price is a smaller set: for the
+//! paper's arm `H(φ) = 0.00568` against `λ_min(K₀(φ)) = 0.00611`. `H` is
+//! positively homogeneous of degree 1, so `∇Hᵀφ = H(φ) = h + μ > 0` on `S`
+//! and `∇h ≠ 0` there.
 //!
 //! **The projection** (least squares with projection in the manner of Ioannou
 //! and Sun, the paper's ref. 17), made Lipschitz with a boundary layer of width
@@ -43,13 +54,13 @@
 //! `φ̃ᵀR(φ̂̇ − d) = −c (∇hᵀφ̃)(∇hᵀd)/(∇hᵀΓ∇h)`. By concavity
 //! `∇hᵀφ̃ ≥ h(φ) − h(φ̂)`, which is positive when `c > 0` (so `h(φ̂) < ε`) if the
 //! **true `φ` lies in `{h ≥ ε}`**. That is the requirement on the set: the true
-//! parameters must satisfy `min_k λ_min(B_k(φ)) ≥ μ + ε`; then `V̇₁ ≤ −½|z|²`
+//! parameters must satisfy `H(φ) ≥ μ + ε`; then `V̇₁ ≤ −½|z|²`
 //! still holds and (C3) becomes an inequality while the projection acts. For the
-//! paper's arm `λ_min(K₀(φ)) ≈ 0.0061` and `λ_min(K₀(½φ)) ≈ 0.0031`, so
-//! `μ = ε = 0.001` admits both the true and the halved estimate.
+//! paper's arm `H(φ) ≈ 0.00568` and `H(½φ) ≈ 0.00284`, so `μ = ε = 0.001`
+//! admits both the true and the halved estimate.
 
 use crate::EstimationError;
-use crate::symmetric_eigen::SymmetricEigen;
+use crate::small_spd;
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Col, ColMut, ColRef, Mat};
 use selfmotion_model::InertiaCertificate;
@@ -61,14 +72,20 @@ const SYMMETRY_TOLERANCE: f64 = 1e-12;
 /// One block `B_k(φ) = Σᵢ φᵢ A_{k,i}` with its evaluation buffers.
 #[derive(Debug)]
 struct Block {
-    coefficients: Vec<Mat<f64>>,
+    /// The nonzero coefficients `(i, A_{k,i})`: a block usually depends on few
+    /// parameters (one body's ten for a spatial chain), and evaluation costs
+    /// what the nonzeros cost.
+    coefficients: Vec<(usize, Mat<f64>)>,
+    /// `B_k(φ)`, then its inverse.
     value: Mat<f64>,
-    eigen: SymmetricEigen,
+    /// The Cholesky factor of `B_k(φ)`, then `B_k(φ)⁻²`.
+    work: Mat<f64>,
 }
 
-/// The admissible set `S = {φ : λ_min(B_k(φ)) ≥ μ ∀k}` of an inertia
-/// certificate, with margin `μ` and boundary layer `ε`, and the constraint
-/// `h(φ) = min_k λ_min(B_k(φ)) − μ` with its gradient ([module docs](self)).
+/// The admissible set `S = {φ : B_k(φ) ≻ 0 ∀k, (Σ_k tr B_k(φ)⁻¹)⁻¹ ≥ μ}` of an
+/// inertia certificate, with margin `μ` and boundary layer `ε`, and the
+/// constraint `h(φ) = (Σ_k tr B_k(φ)⁻¹)⁻¹ − μ ≤ min_k λ_min(B_k(φ)) − μ` with
+/// its gradient ([module docs](self)).
 ///
 /// Every buffer is allocated by [`AdmissibleSet::new`]; evaluations allocate nothing.
 #[derive(Debug)]
@@ -139,10 +156,15 @@ impl AdmissibleSet {
                     }
                 }
             }
+            let nonzero = coefficients
+                .into_iter()
+                .enumerate()
+                .filter(|(_, a)| (0..dim).any(|j| (0..dim).any(|i| a[(i, j)] != 0.0)))
+                .collect();
             checked.push(Block {
-                coefficients,
+                coefficients: nonzero,
                 value: Mat::zeros(dim, dim),
-                eigen: SymmetricEigen::new(dim),
+                work: Mat::zeros(dim, dim),
             });
         }
         Ok(Self {
@@ -159,7 +181,7 @@ impl AdmissibleSet {
         self.gradient.nrows()
     }
 
-    /// The margin `μ > 0`: `S = {min_k λ_min(B_k(φ)) ≥ μ}`.
+    /// The margin `μ > 0`: `S = {(Σ_k tr B_k(φ)⁻¹)⁻¹ ≥ μ}`.
     pub fn margin(&self) -> f64 {
         self.margin
     }
@@ -179,46 +201,50 @@ impl AdmissibleSet {
         self.scale * self.margin
     }
 
-    /// Constraint value `h(φ) = min_k λ_min(B_k(φ)) − μ` (φ: p); also stores
-    /// `∇h = (vᵀ A_{k,i} v)_i`, read with [`AdmissibleSet::gradient`].
+    /// Constraint value `h(φ) = (Σ_k tr B_k(φ)⁻¹)⁻¹ − μ` (φ: p), which is at
+    /// most `min_k λ_min(B_k(φ)) − μ`; also stores
+    /// `∇h = (Σ_k tr(B_k⁻¹ A_{k,i} B_k⁻¹))_i / (Σ_k tr B_k⁻¹)²`, read with
+    /// [`AdmissibleSet::gradient`].
     ///
     /// # Errors
     /// [`EstimationError::Model`] for a wrong size or non-finite `φ`;
-    /// [`EstimationError::EigenNoConvergence`].
+    /// [`EstimationError::BlockNotPositiveDefinite`] where `h` is undefined
+    /// (`φ` far outside `S`).
     pub fn evaluate(&mut self, phi: ColRef<'_, f64>) -> Result<f64, EstimationError> {
         check_col("phi", phi, self.num_parameters())?;
-        let mut lowest = f64::INFINITY;
-        let mut argmin = 0;
+        let mut trace = 0.0;
         for (k, block) in self.blocks.iter_mut().enumerate() {
             block.value.fill(0.0);
-            for (i, a) in block.coefficients.iter().enumerate() {
-                let weight = phi[i];
+            for (i, a) in &block.coefficients {
+                let weight = phi[*i];
                 for c in 0..a.ncols() {
                     for r in 0..a.nrows() {
                         block.value[(r, c)] += weight * a[(r, c)];
                     }
                 }
             }
-            block
-                .eigen
-                .compute(block.value.as_ref(), "certificate block")?;
-            if block.eigen.min_value() < lowest {
-                lowest = block.eigen.min_value();
-                argmin = k;
-            }
+            small_spd::invert_in_place(block.value.as_mut(), block.work.as_mut())
+                .map_err(|pivot| EstimationError::BlockNotPositiveDefinite { block: k, pivot })?;
+            small_spd::square_in_place(block.value.as_ref(), block.work.as_mut());
+            trace += (0..block.value.nrows())
+                .map(|i| block.value[(i, i)])
+                .sum::<f64>();
         }
-        let block = &self.blocks[argmin];
-        let v = block.eigen.min_vector();
-        for (i, a) in block.coefficients.iter().enumerate() {
-            let mut quadratic = 0.0;
-            for c in 0..a.ncols() {
-                for r in 0..a.nrows() {
-                    quadratic += v[r] * a[(r, c)] * v[c];
+        self.gradient.fill(0.0);
+        let weight = 1.0 / (trace * trace);
+        for block in &self.blocks {
+            // tr(B⁻¹ A B⁻¹) = ⟨A, B⁻²⟩ for symmetric A.
+            for (i, a) in &block.coefficients {
+                let mut inner = 0.0;
+                for c in 0..a.ncols() {
+                    for r in 0..a.nrows() {
+                        inner += a[(r, c)] * block.work[(r, c)];
+                    }
                 }
+                self.gradient[*i] += weight * inner;
             }
-            self.gradient[i] = quadratic;
         }
-        Ok(lowest - self.margin)
+        Ok(1.0 / trace - self.margin)
     }
 
     /// `∇h` (p) at the `φ` of the last [`AdmissibleSet::evaluate`].

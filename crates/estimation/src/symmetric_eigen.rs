@@ -1,13 +1,14 @@
-//! Preallocated symmetric eigen-decomposition for the projection: the model
+//! Preallocated symmetric eigenvalues, to say how far from definite a matrix
+//! is when its Cholesky factor fails ([`crate::spd_factor`]): the model
 //! layer's [`selfmotion_model::symmetric_eigen::SymmetricEigen`] (Jacobi for
 //! small blocks, faer's EVD for large ones) with this crate's errors.
 
 use crate::EstimationError;
-use faer::{ColRef, MatRef};
+use faer::MatRef;
 use selfmotion_model::ModelError;
 use selfmotion_model::symmetric_eigen::SymmetricEigen as Solver;
 
-/// Eigenvalues (ascending) and eigenvectors of a symmetric `dim`×`dim` matrix,
+/// Eigenvalues (ascending) of a symmetric `dim`×`dim` matrix,
 /// with every buffer allocated at construction.
 #[derive(Debug)]
 pub(crate) struct SymmetricEigen {
@@ -18,7 +19,7 @@ impl SymmetricEigen {
     /// Buffers for `dim`×`dim` matrices.
     pub(crate) fn new(dim: usize) -> Self {
         Self {
-            solver: Solver::new(dim, true),
+            solver: Solver::new(dim, false),
         }
     }
 
@@ -44,12 +45,5 @@ impl SymmetricEigen {
     /// The smallest eigenvalue of the last decomposed matrix.
     pub(crate) fn min_value(&self) -> f64 {
         self.solver.values()[0]
-    }
-
-    /// A unit eigenvector of the smallest eigenvalue of the last decomposed matrix.
-    pub(crate) fn min_vector(&self) -> ColRef<'_, f64> {
-        self.solver
-            .vectors()
-            .map_or(ColRef::from_slice(&[]), |v| v.col(0))
     }
 }

@@ -103,10 +103,19 @@ fn initial_state_rejects_bad_gain_and_estimates_outside_s() {
         init(&mut est, &phi_true(), &skew),
         Err(EstimationError::GainNotSymmetric { row: 5, col: 2, .. })
     ));
-    // φ̂(t0) = 0 (the paper's choice, ERRATA E3) lies outside S: an error, not a clamp.
+    // φ̂(t0) = 0 (the paper's choice, ERRATA E3) lies outside S, where the
+    // certificate block K₀(0) = 0 is not even definite: an error, not a clamp.
     let zero = Col::<f64>::zeros(9);
+    assert!(matches!(
+        init(&mut est, &zero, &id),
+        Err(EstimationError::BlockNotPositiveDefinite { block: 0, pivot: 0 })
+    ));
+    // 0.1 φ has K₀ ≻ 0 but h(0.1 φ) = 0.1 (h(φ) + μ) − μ < 0.
+    let mut set = paper_set();
+    let h_true = set.evaluate(phi_true().as_ref()).unwrap();
+    let tenth = &phi_true() * faer::Scale(0.1);
     assert!(
-        matches!(init(&mut est, &zero, &id), Err(EstimationError::OutsideAdmissibleSet { h }) if (h + MU).abs() < 1e-15)
+        matches!(init(&mut est, &tenth, &id), Err(EstimationError::OutsideAdmissibleSet { h }) if (h - (0.1 * (h_true + MU) - MU)).abs() < 1e-15)
     );
     let mut nan = phi_true();
     nan[1] = f64::NAN;

@@ -6,6 +6,7 @@
 mod common;
 
 use common::*;
+use faer::linalg::solvers::Solve;
 use faer::{Col, ColRef, Mat, MatRef};
 use proptest::prelude::*;
 use selfmotion_estimation::Update;
@@ -16,16 +17,70 @@ fn paper_arm_constraint_values() {
     let mut set = paper_set();
     let phi = phi_true();
     let h_true = set.evaluate(phi.as_ref()).unwrap();
-    let lam = lambda_min(k0(phi.as_ref()).as_ref());
-    assert!((h_true - (lam - MU)).abs() < 1e-14);
+    let k = k0(phi.as_ref());
+    let lam = lambda_min(k.as_ref());
+    // h = 1/tr(K₀⁻¹) − μ, computed here by faer's dense inverse.
+    let inverse = k
+        .llt(faer::Side::Lower)
+        .unwrap()
+        .solve(Mat::<f64>::identity(3, 3));
+    let trace: f64 = (0..3).map(|i| inverse[(i, i)]).sum();
+    assert!((h_true - (1.0 / trace - MU)).abs() < 1e-14);
     assert!((lam - 0.0061).abs() < 5e-5, "λ_min(K₀(φ)) = {lam}");
+    // H = h + μ lies between λ_min/3 and λ_min (3 eigenvalues).
+    assert!(h_true + MU <= lam && h_true + MU >= lam / 3.0);
+    // H is positively homogeneous of degree 1.
     let half = &phi * faer::Scale(0.5);
-    assert!((set.evaluate(half.as_ref()).unwrap() + MU - 0.5 * lam).abs() < 1e-14);
+    assert!((set.evaluate(half.as_ref()).unwrap() + MU - 0.5 * (h_true + MU)).abs() < 1e-14);
     // The true φ lies in {h ≥ ε}, as the Lyapunov argument needs.
     assert!(h_true >= EPS);
     assert_eq!(set.boundary_weight(2.0 * EPS), 0.0);
     assert_eq!(set.boundary_weight(-EPS), 1.0);
     assert!((set.boundary_weight(0.25 * EPS) - 0.75).abs() < 1e-15);
+}
+
+/// The constraint is smooth where the two smallest eigenvalues of `K₀` meet
+/// (where `λ_min` has a kink and its eigenvector jumps): the gradient is
+/// continuous across the crossing, and a second difference of `h` along a
+/// path through the crossing is as small as smoothness predicts.
+#[test]
+fn constraint_is_smooth_where_eigenvalues_cross() {
+    let mut set = paper_set();
+    // K₀ = [[a1−a2, b1, b2], [b1, a2−a3, b3], [b2, b3, a3]]: with b = 0 the
+    // eigenvalues are the diagonal, and t moves a3 so that a2−a3 crosses a3.
+    let at = |t: f64| {
+        let a3 = 0.01 + t;
+        Col::from_fn(9, |i| [1.0, 0.03, a3, 0.0, 0.0, 0.0, 8.0, 8.0, 8.0][i])
+    };
+    // At t = 0.005 the diagonal is [0.97, 0.015, 0.015]: the crossing.
+    let step = 1e-5;
+    let mut gradients = Vec::new();
+    let mut values = Vec::new();
+    for j in -2..=2 {
+        values.push(set.evaluate(at(0.005 + j as f64 * step).as_ref()).unwrap());
+        gradients.push(set.gradient().to_owned());
+    }
+    let jump = (&gradients[3] - &gradients[1]).norm_l2() / gradients[2].norm_l2();
+    assert!(
+        jump < 1e-2,
+        "relative gradient change across the crossing {jump}"
+    );
+    let second = (values[3] - 2.0 * values[2] + values[1]) / (step * step);
+    let lam = |t: f64| {
+        let p = at(t);
+        lambda_min(k0(p.as_ref()).as_ref())
+    };
+    let kink = (lam(0.005 + step) - 2.0 * lam(0.005) + lam(0.005 - step)) / (step * step);
+    // λ_min has a kink there (second difference ~ 1/step); h does not: its
+    // second derivative is that of 1/f, f = 1/0.97 + 1/(0.03 − a3) + 1/a3, at
+    // a3 = 0.015 where f' = 0, i.e. −f''/f².
+    assert!(kink.abs() > 1e4, "λ_min second difference {kink}");
+    let (x, f) = (0.015_f64, 1.0 / 0.97 + 2.0 / 0.015);
+    let expected = -(2.0 / x.powi(3) + 2.0 / (0.03 - x).powi(3)) / (f * f);
+    assert!(
+        (second - expected).abs() < 1e-3 * expected.abs(),
+        "h second difference {second} vs {expected}"
+    );
 }
 
 proptest! {
@@ -35,7 +90,7 @@ proptest! {
     #[test]
     fn constraint_gradient_matches_finite_difference(noise in prop::collection::vec(-0.5..0.5f64, 9)) {
         let mut set = paper_set();
-        let phi = Col::from_fn(9, |i| phi_true()[i] * (1.0 + noise[i]));
+        let phi = perturbed(&mut set, &noise);
         set.evaluate(phi.as_ref()).unwrap();
         let grad = set.gradient().to_owned();
         let step = 1e-7;

@@ -97,13 +97,17 @@ pub fn rel(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> f64 {
 }
 
 /// `φ_true ⊙ (1 + shape)`, with the perturbation of the inertia parameters halved
-/// until `K₀` stays positive definite (the friction parameters do not enter it).
+/// until `K₀` is positive definite, where `h` is defined (the friction
+/// parameters do not enter it).
 pub fn perturbed(set: &mut AdmissibleSet, shape: &[f64]) -> Col<f64> {
     let phi = phi_true();
     let mut t = 1.0;
     loop {
         let candidate = Col::from_fn(9, |i| phi[i] * (1.0 + t * shape[i]));
-        if set.evaluate(candidate.as_ref()).unwrap() + set.margin() > 0.0 {
+        if set
+            .evaluate(candidate.as_ref())
+            .is_ok_and(|h| h + set.margin() > 0.0)
+        {
             return candidate;
         }
         t *= 0.5;
