@@ -136,6 +136,15 @@ fn evaluate_at(sys: &mut OpenLoop, y: &[f64]) {
         .unwrap();
 }
 
+/// `R φ̃` at a sample (`R = Γ⁻¹`, `φ̃ = φ − φ̂`).
+fn information_times_error(sys: &OpenLoop, y: &[f64]) -> Col<f64> {
+    let layout = sys.est.layout();
+    let (parameters, information) = (layout.parameters(), layout.information());
+    let r = MatRef::from_column_major_slice(&y[6 + information.start..6 + information.end], 9, 9);
+    let phi_hat = ColRef::from_slice(&y[6 + parameters.start..6 + parameters.end]);
+    r * (&sys.phi - phi_hat)
+}
+
 #[test]
 fn a3_filtered_torque_equals_filtered_regressor_times_phi() {
     for alpha in [0.5, 1.0, 4.0] {
@@ -165,6 +174,9 @@ fn a3_filtered_torque_equals_filtered_regressor_times_phi() {
     }
 }
 
+/// (C3) on a run in which the projection never acts, and with it the least-
+/// squares identity `R(t) φ̃(t) = R(0) φ̃(0)`: `d/dt(Rφ̃) = Ṙφ̃ − Rφ̂̇ =
+/// WᵀWφ̃ − WᵀWφ̃ = 0` by eqs. (46)–(47) with `z = Wφ̃` (34).
 #[test]
 fn c3_lyapunov_decrease_equals_half_integral_of_z_squared() {
     let (mut sys, samples) = run(
@@ -181,7 +193,8 @@ fn c3_lyapunov_decrease_equals_half_integral_of_z_squared() {
         .est
         .v1(&samples[0].1[6..6 + d], phi_true().as_ref())
         .unwrap();
-    let mut worst = 0.0_f64;
+    let initial = information_times_error(&sys, &samples[0].1);
+    let (mut worst, mut drift) = (0.0_f64, 0.0_f64);
     for (t, y) in &samples {
         evaluate_at(&mut sys, y);
         assert!(
@@ -191,7 +204,11 @@ fn c3_lyapunov_decrease_equals_half_integral_of_z_squared() {
         );
         let v = sys.est.v1(&y[6..6 + d], phi_true().as_ref()).unwrap();
         worst = worst.max((v0 - v - 0.5 * y[6 + d]).abs());
+        let change = (information_times_error(&sys, y) - &initial).norm_l2() / initial.norm_l2();
+        drift = drift.max(change);
     }
+    println!("max over samples of |R φ̃ − R(0) φ̃(0)| / |R(0) φ̃(0)| = {drift:.2e}");
+    assert!(drift < 1e-6, "R φ̃ drifted by {drift:e}");
     let (_, last) = samples.last().unwrap();
     let drop = v0 - sys.est.v1(&last[6..6 + d], phi_true().as_ref()).unwrap();
     println!(
@@ -201,39 +218,47 @@ fn c3_lyapunov_decrease_equals_half_integral_of_z_squared() {
     assert!(worst < 1e-6 * v0);
 }
 
+/// Least squares from ½φ on consistent data: the error falls at every 10 s
+/// checkpoint and ends below 3 % after 40 s; the gradient law (constant
+/// `Γ = Γ(0) = I`) on the same data is printed beside it and must end at least
+/// twice as far off. The projection acts during the early transient (the
+/// estimate overshoots into the boundary layer), which is reported.
 #[test]
-#[ignore = "slow: about a minute in release (the early least-squares dynamics are stiff, |W|^2 ~ 1e6 with Gamma(0) = I); run with `cargo test --release --test estimation_open_loop -- --ignored`"]
 fn least_squares_converges_gradient_law_beside_it() {
     let t1 = 40.0;
+    let phi = phi_true();
+    let err = |y: &[f64]| (ColRef::from_slice(&y[6..15]) - &phi).norm_l2() / phi.norm_l2();
     let mut errors = Vec::new();
     for update in [Update::LeastSquares, Update::Gradient] {
-        let (_, samples) = run(1.0, update, phi_true() * faer::Scale(0.5), 1.0, t1, 1e-8);
-        let phi = phi_true();
-        let err = |y: &[f64]| (ColRef::from_slice(&y[6..15]) - &phi).norm_l2() / phi.norm_l2();
-        for (t, y) in samples
-            .iter()
-            .filter(|(t, _)| (t % 10.0).abs() < 1e-9 || (t % 10.0 - 10.0).abs() < 1e-9)
-        {
-            println!(
-                "{update:?}: t = {t:5.1} s, |phi_hat - phi| / |phi| = {:.3e}",
-                err(y)
-            );
+        let (mut sys, samples) = run(1.0, update, &phi * faer::Scale(0.5), 1.0, t1, 1e-8);
+        let mut checkpoints = Vec::new();
+        let mut active = 0;
+        for (t, y) in &samples {
+            evaluate_at(&mut sys, y);
+            active += usize::from(sys.est.projection_active());
+            let on_checkpoint = (t % 10.0).abs() < 1e-9 || (t % 10.0 - 10.0).abs() < 1e-9;
+            if on_checkpoint {
+                println!(
+                    "{update:?}: t = {t:5.1} s, |phi_hat - phi| / |phi| = {:.3e}",
+                    err(y)
+                );
+                if *t > 0.0 {
+                    checkpoints.push(err(y));
+                }
+            }
         }
-        let checkpoints: Vec<f64> = samples
-            .iter()
-            .filter(|(t, _)| {
-                *t > 0.0 && ((t % 10.0).abs() < 1e-9 || (t % 10.0 - 10.0).abs() < 1e-9)
-            })
-            .map(|(_, y)| err(y))
-            .collect();
+        println!(
+            "{update:?}: projection active at {active} of {} samples",
+            samples.len()
+        );
         assert!(
             checkpoints.windows(2).all(|w| w[1] < w[0]),
             "{update:?}: the error must fall at every 10 s checkpoint: {checkpoints:?}"
         );
         errors.push(err(&samples.last().unwrap().1));
     }
-    // Measured (release, rtol 1e-8): least squares 6.4 %, 3.5 %, 2.7 %, 2.2 % at
-    // 10, 20, 30, 40 s; the gradient law 11 %, 8.2 %, 6.9 %, 5.6 %.
+    // Measured (rtol 1e-8): least squares 6.5 %, 3.5 %, 2.7 %, 2.2 % at 10, 20,
+    // 30, 40 s; the gradient law 11 %, 8.2 %, 6.9 %, 5.6 %.
     assert!(
         errors[0] < 0.03,
         "least squares after {t1} s: {:e}",
@@ -247,48 +272,65 @@ fn least_squares_converges_gradient_law_beside_it() {
     );
 }
 
+/// The projection under inconsistent data: the estimator is fed 5 % of the
+/// applied torque, so least squares pulls φ̂ towards 0.05 φ, outside S
+/// (`h(0.05φ) < 0`), and φ̂ is driven against the boundary for 20 s. At every
+/// sample φ̂ stays in S (to integration tolerance), `λ_min(K₀(φ̂)) ≥ h + μ`, and
+/// `M̂ = M(θ;φ̂)` is positive definite with `λ_min(M̂(θ)) ≥ scale·λ_min(K₀(φ̂))
+/// ≥ scale·μ` on a grid of configurations: M̂ stays invertible for every θ,
+/// not only along the path.
 #[test]
-#[ignore = "fails: with the estimator fed 5 % of the torque, DOPRI5 underflows its step at t = 0.008 s (h = 3e-17) while phi_hat is on the boundary; not yet diagnosed (a jump of grad h where the smallest eigenvalues of K0 cross is suspected). The projection property itself is tested pointwise in crates/estimation/tests/projection.rs"]
 fn projection_keeps_estimate_in_s_under_inconsistent_data() {
-    // The estimator is fed 5% of the applied torque: least squares pulls φ̂ towards
-    // 0.05 φ, outside S (h(0.05φ) ≈ −0.0007), so φ̂ is driven against the boundary.
     let (mut sys, samples) = run(1.0, Update::LeastSquares, phi_true(), 0.05, 20.0, 1e-8);
     let mut set = AdmissibleSet::new(PaperArm.inertia_certificate(), MU, EPS).unwrap();
-    let (mut lowest, mut active) = (f64::INFINITY, 0);
-    for (_, y) in &samples {
-        let h = set.evaluate(ColRef::from_slice(&y[6..15])).unwrap();
-        lowest = lowest.min(h);
-        evaluate_at(&mut sys, y);
-        active += usize::from(sys.est.projection_active());
-    }
-    println!(
-        "min over samples of λ_min(K₀(φ̂)) − μ = {lowest:.3e}; projection active at {active} of {} samples",
-        samples.len()
-    );
-    assert!(active > 10, "the run must drive φ̂ onto the boundary");
-    assert!(lowest >= -1e-7, "h = {lowest:e}");
-    // M̂ is invertible with λ_min(M̂(θ)) ≥ scale·μ on a θ grid at the final estimate.
-    let phi_hat = Col::from_fn(9, |i| samples.last().unwrap().1[6 + i]);
+    let certificate = PaperArm.inertia_certificate();
+    let scale = set.scale();
+    let (mut lowest, mut active, mut worst_ratio) = (f64::INFINITY, 0, f64::INFINITY);
     let mut m = Mat::zeros(3, 3);
-    let mut worst = f64::INFINITY;
-    for a in 0..36 {
-        for b in 0..36 {
-            let theta = Col::from_fn(3, |i| {
-                [
-                    0.0,
-                    a as f64 / 36.0 * std::f64::consts::TAU,
-                    b as f64 / 36.0 * std::f64::consts::TAU,
-                ][i]
-            });
-            PaperArm
-                .inertia(&mut (), theta.as_ref(), phi_hat.as_ref(), m.as_mut())
-                .unwrap();
-            worst = worst.min(lambda_min(m.as_ref()));
+    let grid = 12;
+    for (_, y) in &samples {
+        let phi_hat = ColRef::from_slice(&y[6..15]);
+        let h = set.evaluate(phi_hat).unwrap();
+        lowest = lowest.min(h);
+        let mut k0 = Mat::<f64>::zeros(3, 3);
+        for (i, a) in certificate.blocks[0].iter().enumerate() {
+            k0 += a * faer::Scale(phi_hat[i]);
+        }
+        let lam_k0 = lambda_min(k0.as_ref());
+        assert!(
+            lam_k0 >= h + MU - 1e-15,
+            "λ_min(K₀) = {lam_k0} < h + μ = {}",
+            h + MU
+        );
+        evaluate_at(&mut sys, y);
+        if !sys.est.projection_active() {
+            continue;
+        }
+        active += 1;
+        for a in 0..grid {
+            for b in 0..grid {
+                let angle = |k: usize| k as f64 / grid as f64 * std::f64::consts::TAU;
+                let theta = Col::from_fn(3, |i| [0.0, angle(a), angle(b)][i]);
+                PaperArm
+                    .inertia(&mut (), theta.as_ref(), phi_hat, m.as_mut())
+                    .unwrap();
+                worst_ratio = worst_ratio.min(lambda_min(m.as_ref()) / (scale * lam_k0));
+            }
         }
     }
     println!(
-        "min over θ grid of λ_min(M̂) = {worst:.4e}, scale·μ = {:.4e}",
-        set.inertia_bound()
+        "min over samples of h(φ̂) = {lowest:.3e}; projection active at {active} of {} samples; \
+         min over active samples and a {grid}x{grid} θ grid of λ_min(M̂)/(scale·λ_min(K₀(φ̂))) = {worst_ratio:.4}",
+        samples.len()
     );
-    assert!(worst >= set.inertia_bound() * (1.0 - 1e-6));
+    assert!(
+        active > samples.len() / 2,
+        "the run must drive φ̂ onto the boundary"
+    );
+    // DOPRI5 at rtol 1e-8 on |φ̂| ~ 10 leaves h within 1e-7 of S.
+    assert!(lowest >= -1e-7, "h = {lowest:e}");
+    assert!(
+        worst_ratio >= 1.0 - 1e-9,
+        "certificate violated: {worst_ratio}"
+    );
 }
