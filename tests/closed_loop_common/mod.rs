@@ -114,27 +114,27 @@ pub fn assert_p_decay(label: &str, recording: &Recording, k_n: f64) -> f64 {
 }
 
 /// (C3) `V1(a) − V1(t) = ½ (∫zᵀz(t) − ∫zᵀz(a))` on each maximal stretch of
-/// samples with `projection_weight == 0` (`a` its first sample), scale
+/// samples over which the projection never acted (`a` its first sample), scale
 /// `max(V1(t0), ½ ∫zᵀz(end))`. Returns the longest stretch (s).
 ///
-/// The stretches are read off the samples: a burst of projection shorter than
-/// the sample interval would be missed. On the paper's arm the projection acts
-/// in bursts of a few ms (h(φ̂) swings by 2·10⁻² in 30 ms), so the runs are
-/// sampled every 2 ms; at 10 ms, missed bursts gave residuals up to 3·10⁻².
+/// A stretch is read off `int_projection = ∫ c dt`, which is integrated with
+/// the loop: it is unchanged from `a` to `t` exactly when the boundary-layer
+/// weight `c` was zero throughout, between samples included (on the paper's
+/// arm the projection acts in bursts of a few ms that the samples miss).
 pub fn assert_lyapunov_balance(label: &str, recording: &Recording) -> f64 {
     let table = &recording.table;
     let t = column(table, "t");
     let v1 = column(table, "v1");
     let int = column(table, "int_zz");
-    let w = column(table, "projection_weight");
+    let acted = column(table, "int_projection");
     let (mut residual, mut longest) = (0.0_f64, 0.0_f64);
     let mut start: Option<usize> = None;
     for s in 0..t.len() {
-        if w[s] != 0.0 {
-            start = None;
+        let a = *start.get_or_insert(s);
+        if acted[s] != acted[a] {
+            start = Some(s);
             continue;
         }
-        let a = *start.get_or_insert(s);
         let r = v1[a] - v1[s] - 0.5 * (int[s] - int[a]);
         residual = residual.max(r.abs());
         longest = longest.max(t[s] - t[a]);

@@ -149,11 +149,7 @@ pub fn identities(run: &Run, rtol: f64) -> Identities {
     let filter_res = run.col("filter_identity");
     let (y1, y2) = (run.col("y1"), run.col("y2"));
     let p = run.col("p_norm");
-    let (v1, izz, proj) = (
-        run.col("v1"),
-        run.col("int_zz"),
-        run.col("projection_weight"),
-    );
+    let (v1, izz, acted) = (run.col("v1"), run.col("int_zz"), run.col("int_projection"));
     let tau_scale = max(&run.col("tau1"))
         .max(max(&run.col("tau2")))
         .max(max(&run.col("tau3")));
@@ -168,15 +164,17 @@ pub fn identities(run: &Run, rtol: f64) -> Identities {
     let mut v1_res: f64 = 0.0;
     let mut v1_time = 0.0;
     let mut start: Option<usize> = None;
+    // (C3) holds with equality over a stretch on which the projection never
+    // acted, between samples included: ∫c dt (`int_projection`) is unchanged.
     for k in 0..t.len() {
-        if proj[k] == 0.0 {
-            let a = *start.get_or_insert(k);
-            v1_res = v1_res.max((v1[a] - v1[k] - 0.5 * (izz[k] - izz[a])).abs());
-            if k > a {
-                v1_time += t[k] - t[k - 1];
-            }
-        } else {
-            start = None;
+        let a = *start.get_or_insert(k);
+        if acted[k] != acted[a] {
+            start = Some(k);
+            continue;
+        }
+        v1_res = v1_res.max((v1[a] - v1[k] - 0.5 * (izz[k] - izz[a])).abs());
+        if k > a {
+            v1_time += t[k] - t[k - 1];
         }
     }
     let y0 = (y1.first().copied().unwrap_or(0.0)).hypot(y2.first().copied().unwrap_or(0.0));

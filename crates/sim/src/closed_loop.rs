@@ -47,7 +47,8 @@ pub enum LoopError {
 }
 
 /// Where each part of the closed loop's state lies:
-/// `[θ (n), θ̇ (n), controller state, ∫₀ᵗ zᵀz dt (1)]`.
+/// `[θ (n), θ̇ (n), controller state, ∫₀ᵗ zᵀz dt (1), ∫₀ᵗ c dt (1)]`, with `c`
+/// the projection's boundary-layer weight.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LoopLayout {
     n: usize,
@@ -71,9 +72,16 @@ impl LoopLayout {
     pub fn int_zz(&self) -> usize {
         2 * self.n + self.controller
     }
+    /// Index of `∫ c dt`, the integral of the projection's boundary-layer
+    /// weight `c ∈ [0, 1]`: it is constant over an interval exactly when the
+    /// projection was inactive throughout it, between samples included, which
+    /// is where (C3) holds with equality.
+    pub fn int_projection(&self) -> usize {
+        self.int_zz() + 1
+    }
     /// Total state length.
     pub fn dim(&self) -> usize {
-        2 * self.n + self.controller + 1
+        2 * self.n + self.controller + 2
     }
 }
 
@@ -301,6 +309,7 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> OdeSystem
         }
         let z = &self.controller.diagnostics().z;
         dint[0] = (0..l.n).map(|i| z[i] * z[i]).sum();
+        dint[1] = self.controller.diagnostics().projection_weight;
         Ok(())
     }
 }

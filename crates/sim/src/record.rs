@@ -77,11 +77,12 @@ impl Table {
 /// coordinates and `p` parameters:
 /// `t, theta1..n, dtheta1..n, x1..m, xd1..m, e1..m, beta, ya, phi_hat1..p,
 /// z_norm, y1..m, p_norm, filter_identity, tau1..n, v1, int_zz, mhat_min_eig,
-/// sigma_min, constraint, projection_weight`.
+/// sigma_min, constraint, projection_weight, int_projection`.
 ///
 /// `filter_identity = ‖τ_f − Y_f φ‖` with the true `φ` (A3);
 /// `v1 = ½ φ̃ᵀ Γ⁻¹ φ̃` (C1); `int_zz = ∫ zᵀz`; `constraint = h(φ̂)`;
-/// `projection_weight ∈ [0, 1]` (0 when the projection is inactive).
+/// `projection_weight ∈ [0, 1]` (0 when the projection is inactive);
+/// `int_projection = ∫ c dt` (constant exactly while the projection is inactive).
 pub fn column_names(n: usize, m: usize, p: usize) -> Vec<String> {
     let mut c = vec!["t".to_string()];
     let numbered = |c: &mut Vec<String>, name: &str, k: usize| {
@@ -106,6 +107,7 @@ pub fn column_names(n: usize, m: usize, p: usize) -> Vec<String> {
             "sigma_min",
             "constraint",
             "projection_weight",
+            "int_projection",
         ]
         .map(String::from),
     );
@@ -161,6 +163,7 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
         row.push(d.sigma_min);
         row.push(d.constraint);
         row.push(d.projection_weight);
+        row.push(y[l.int_projection()]);
         Ok(row)
     }
 }
