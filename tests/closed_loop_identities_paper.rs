@@ -1,8 +1,7 @@
 //! The closed loop's exact identities (ERRATA, "Exact identities") on the
 //! paper's arm, each its own test: (A3), (44)/(45), (55)/(D5) and (C3), for
 //! α = 1 and 2, k_s = 2 and 0, θ̇(t0) = 0 and θ̇(t0) ≠ 0 (so that p(t0) ≠ 0),
-//! from φ̂(t0) = 0.9 φ over [0, 10] s. And a finding: from φ̂(t0) = ½ φ the
-//! runs stop early, while the identities hold on every sample before.
+//! from φ̂(t0) = 0.9 φ over [0, 10] s, and from φ̂(t0) = ½ φ over [0, 3] s.
 //!
 //! Tolerance rule: `closed_loop_common` (accepted steps × (RTOL·scale + ATOL)).
 
@@ -51,12 +50,6 @@ impl Run {
             o.gains.alpha, o.gains.k_s, o.dtheta0, o.initial_estimate
         )
     }
-}
-
-/// The run's last sample time (s).
-fn end_time(recording: &Recording) -> f64 {
-    let t = common::column(&recording.table, "t");
-    t[t.len() - 1]
 }
 
 fn options(alpha: f64, k_s: f64, dtheta0: [f64; 3], estimate: f64) -> PaperOptions {
@@ -134,44 +127,25 @@ fn lyapunov_balance_c3_holds_while_projection_inactive() {
     }
 }
 
-/// Finding (not a property of the paper): from φ̂(t0) = ½ φ, Γ(t0) = I, the
-/// paper's loop with the sub-task (k_s = 2) cannot be integrated past
-/// t ≈ 1.72 s: the joint rates and torques blow up there and the step size
-/// collapses, at a time that does not move with the step budget. Without the
-/// sub-task (k_s = 0) the run completes (it used to stall on the admissible
-/// set's boundary while the projection switched the information rate on and
-/// off; the rate is now continuous). Every sample recorded satisfies the four
-/// identities.
+/// From φ̂(t0) = ½ φ, Γ(t0) = I, the paper's loop runs with and without the
+/// sub-task, and every sample satisfies the four identities. (With the earlier
+/// admissible set `λ_min(K₀) ≥ μ` the k_s = 2 run could not be integrated past
+/// t ≈ 1.72 s: that constraint's gradient jumps where two eigenvalues of `K₀`
+/// meet, φ̂ left the set and the loop blew up; the smooth constraint of
+/// `selfmotion_estimation::projection` removed it.)
 #[test]
-fn half_estimate_run_stops_early_with_the_sub_task_and_identities_hold() {
-    let stop = |max_steps| {
-        let integrator = Dopri5Options {
-            max_steps,
-            ..common::options()
-        };
-        let run = Run::new(options(1.0, 2.0, [0.0; 3], 0.5), 3.0, integrator);
-        let failure = run.recording.failure.as_ref().map(ToString::to_string);
-        assert!(failure.is_some(), "{}: expected a stop", run.label());
-        eprintln!("[{}] stopped: {}", run.label(), failure.unwrap_or_default());
-        run
-    };
-    let run = stop(3000);
-    let end = end_time(&run.recording);
-    // Twice the budget reaches no further: the steps pile up at one time.
-    let end_more = end_time(&stop(6000).recording);
-    assert!(
-        (end - end_more).abs() <= DT,
-        "stops at {end} and {end_more} s"
-    );
-    assert!(end < 2.0, "{}: stopped at {end} s", run.label());
+fn half_estimate_runs_with_and_without_the_sub_task_and_identities_hold() {
+    let with = Run::new(options(1.0, 2.0, [0.0; 3], 0.5), 3.0, common::options());
     let without = Run::new(options(1.0, 0.0, [0.0; 3], 0.5), 3.0, common::options());
-    assert!(
-        without.recording.completed(),
-        "{}: {:?}",
-        without.label(),
-        without.recording.failure
-    );
-    for run in [&run, &without] {
+    for run in [&with, &without] {
+        assert!(
+            run.recording.completed(),
+            "{}: {:?}",
+            run.label(),
+            run.recording.failure
+        );
+    }
+    for run in [&with, &without] {
         let label = run.label();
         let r = &run.recording;
         common::assert_filter_identity(&label, r, 3);
