@@ -43,12 +43,14 @@
 //! ```
 #![allow(non_snake_case)]
 
+mod chain;
 mod cholesky;
 mod error;
 mod planar;
 mod redundancy;
 mod task_map;
 
+pub use chain::{ChainTaskMap, ChainWorkspace};
 pub use error::KinematicsError;
 pub use planar::{PlanarTask, PlanarTaskMap, PlanarWorkspace};
 pub use redundancy::Redundancy;

@@ -1,0 +1,336 @@
+//! Spatial serial chains of revolute and prismatic joints: the world position
+//! of the tool frame's origin (m = 3), with analytic `J`, `J̇` and the second
+//! directional derivative of `J`.
+
+use crate::{KinematicsError, TaskMap};
+use faer::{ColMut, ColRef, MatMut};
+use nalgebra::{Matrix3, SMatrix, Vector3};
+use num_dual::{Dual64, DualNum};
+use selfmotion_model::ModelError;
+use selfmotion_model::chain::{JointKind, SerialChain};
+use selfmotion_model::check::{check_col, check_shape};
+
+/// Number of task coordinates of a [`ChainTaskMap`]: the tool position.
+const TASK_DIM: usize = 3;
+
+/// The scalars the recursions run on: `f64`, and `Dual64` for the second rate.
+trait Real: DualNum<Primitive = f64> + Copy {}
+
+impl<T: DualNum<Primitive = f64> + Copy> Real for T {}
+
+/// A constant `f64` matrix as a matrix of `T` (free for `T = f64`).
+fn lift<T: Real, const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> SMatrix<T, R, C> {
+    m.map(T::from)
+}
+
+/// How a joint places its child body in its parent body's frame, with the
+/// joint's origin rotation `R_o` folded in.
+#[derive(Debug, Clone, PartialEq)]
+enum Motion {
+    /// `R_o Rot(a, θ) = fixed + cos θ · cosine + sin θ · sine` (Rodrigues:
+    /// `fixed = R_o a aᵀ`, `cosine = R_o (1 − a aᵀ)`, `sine = R_o [a]ₓ`).
+    Revolute {
+        fixed: Matrix3<f64>,
+        cosine: Matrix3<f64>,
+        sine: Matrix3<f64>,
+    },
+    /// `R_o` (the joint translates by `θ a` and does not rotate).
+    Prismatic { rotation: Matrix3<f64> },
+}
+
+/// The constant geometry of one joint, in its parent body's frame.
+#[derive(Debug, Clone, PartialEq)]
+struct JointGeometry {
+    /// Origin of the joint frame (m).
+    offset: Vector3<f64>,
+    /// Unit joint axis `R_o a`.
+    axis: Vector3<f64>,
+    motion: Motion,
+}
+
+/// Task map of a spatial serial chain: `x(θ) ∈ R³` is the world position (m)
+/// of the tool frame's origin, for any chain of revolute and prismatic joints
+/// in the conventions of [`SerialChain`].
+///
+/// With `z_j` the world unit axis of joint `j`, `p_j` the world origin of its
+/// joint frame (a point on a revolute axis) and `p = x(θ)`, the Jacobian of
+/// eq. (4) has columns
+/// `J_j = z_j × (p − p_j)` (revolute, m/rad) or `J_j = z_j` (prismatic, m/m),
+/// in the world frame. It keeps only the chain's joint kinds, origins, axes,
+/// base pose and tool origin, so it is cheap to clone. The controller needs
+/// redundancy, so the chain must have `n > 3` joints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainTaskMap {
+    base_rotation: Matrix3<f64>,
+    base_translation: Vector3<f64>,
+    joints: Vec<JointGeometry>,
+    /// Tool frame origin in the last body's frame (m).
+    tool: Vector3<f64>,
+}
+
+/// World-frame quantities of one evaluation, per joint.
+#[derive(Debug, Clone)]
+struct Frames<T> {
+    /// World unit axes `z_j`.
+    axis: Vec<Vector3<T>>,
+    /// World joint-frame origins `p_j` (m).
+    point: Vec<Vector3<T>>,
+    /// Angular velocity `ω_{j−1}` of the parent body of joint `j` along the
+    /// rate direction (rad/s).
+    omega: Vec<Vector3<T>>,
+}
+
+impl<T: Real> Frames<T> {
+    fn new(n: usize) -> Self {
+        let zero = Vector3::from_element(T::from(0.0));
+        Self {
+            axis: vec![zero; n],
+            point: vec![zero; n],
+            omega: vec![zero; n],
+        }
+    }
+}
+
+/// Scratch memory of a [`ChainTaskMap`]: the world axes and joint origins,
+/// in `f64` and in dual numbers (for the second rate).
+#[derive(Debug, Clone)]
+pub struct ChainWorkspace {
+    real: Frames<f64>,
+    dual: Frames<Dual64>,
+}
+
+impl ChainTaskMap {
+    /// The tool-position task map (m = 3) of `chain`.
+    ///
+    /// # Errors
+    /// [`KinematicsError::NotRedundant`] unless the chain has `n > 3` joints:
+    /// the controller resolves the redundancy `n − m`, so a chain of three or
+    /// fewer joints is refused rather than handled as a square problem.
+    pub fn new(chain: &SerialChain) -> Result<Self, KinematicsError> {
+        let n = chain.dof();
+        if n <= TASK_DIM {
+            return Err(KinematicsError::NotRedundant { n, m: TASK_DIM });
+        }
+        let joints = chain
+            .joints()
+            .iter()
+            .map(|joint| {
+                let rotation = joint.origin.rotation.to_rotation_matrix().into_inner();
+                let a = joint.axis.into_inner();
+                let motion = match joint.kind {
+                    JointKind::Revolute => {
+                        let outer = a * a.transpose();
+                        Motion::Revolute {
+                            fixed: rotation * outer,
+                            cosine: rotation * (Matrix3::identity() - outer),
+                            sine: rotation * a.cross_matrix(),
+                        }
+                    }
+                    JointKind::Prismatic => Motion::Prismatic { rotation },
+                };
+                JointGeometry {
+                    offset: joint.origin.translation.vector,
+                    axis: rotation * a,
+                    motion,
+                }
+            })
+            .collect();
+        Ok(Self {
+            base_rotation: chain.base().rotation.to_rotation_matrix().into_inner(),
+            base_translation: chain.base().translation.vector,
+            joints,
+            tool: chain.tool().translation.vector,
+        })
+    }
+
+    /// Forward pass `ᵂT_j = ᵂT_{j−1} · origin_j · motion_j(θ_j)`: fills the
+    /// world axes `z_j` and joint origins `p_j`, returns the tool origin `p`.
+    fn place<T: Real>(&self, theta: impl Fn(usize) -> T, frames: &mut Frames<T>) -> Vector3<T> {
+        let mut rotation: Matrix3<T> = lift(&self.base_rotation);
+        let mut origin: Vector3<T> = lift(&self.base_translation);
+        for (j, joint) in self.joints.iter().enumerate() {
+            let point = origin + rotation * lift(&joint.offset);
+            let axis = rotation * lift(&joint.axis);
+            frames.axis[j] = axis;
+            frames.point[j] = point;
+            match &joint.motion {
+                Motion::Revolute {
+                    fixed,
+                    cosine,
+                    sine,
+                } => {
+                    let (s, c) = theta(j).sin_cos();
+                    rotation *= lift(fixed) + lift(cosine) * c + lift(sine) * s;
+                    origin = point;
+                }
+                Motion::Prismatic { rotation: r } => {
+                    rotation *= lift(r);
+                    origin = point + axis * theta(j);
+                }
+            }
+        }
+        origin + rotation * lift(&self.tool)
+    }
+
+    /// Column `j` of `J`: `z_j × (p − p_j)` (revolute) or `z_j` (prismatic).
+    fn column<T: Real>(&self, frames: &Frames<T>, tip: &Vector3<T>, j: usize) -> Vector3<T> {
+        match self.joints[j].motion {
+            Motion::Revolute { .. } => frames.axis[j].cross(&(tip - frames.point[j])),
+            Motion::Prismatic { .. } => frames.axis[j],
+        }
+    }
+
+    /// Columns of `J̇(θ, u)` after [`ChainTaskMap::place`], passed to `sink`.
+    ///
+    /// With `ω_{j−1} = Σ_{k<j, revolute} z_k u_k` the angular velocity of
+    /// joint `j`'s parent body, `ż_j = ω_{j−1} × z_j` and
+    /// `ṗ − ṗ_j = ω_{j−1} × (p − p_j) + Σ_{k≥j} J_k u_k`, so column `j` is
+    /// `ż_j × (p − p_j) + z_j × (ṗ − ṗ_j)` (revolute) or `ż_j` (prismatic).
+    fn rate_columns<T: Real>(
+        &self,
+        frames: &mut Frames<T>,
+        tip: &Vector3<T>,
+        u: ColRef<'_, f64>,
+        mut sink: impl FnMut(usize, Vector3<T>),
+    ) {
+        let mut omega = Vector3::from_element(T::from(0.0));
+        for (j, joint) in self.joints.iter().enumerate() {
+            frames.omega[j] = omega;
+            if let Motion::Revolute { .. } = joint.motion {
+                omega += frames.axis[j] * T::from(u[j]);
+            }
+        }
+        let mut suffix = Vector3::from_element(T::from(0.0));
+        for j in (0..self.joints.len()).rev() {
+            suffix += self.column(frames, tip, j) * T::from(u[j]);
+            let (z, w) = (&frames.axis[j], &frames.omega[j]);
+            let z_rate = w.cross(z);
+            sink(
+                j,
+                match self.joints[j].motion {
+                    Motion::Revolute { .. } => {
+                        let r = tip - frames.point[j];
+                        z_rate.cross(&r) + z.cross(&(w.cross(&r) + suffix))
+                    }
+                    Motion::Prismatic { .. } => z_rate,
+                },
+            );
+        }
+    }
+
+    /// Checks `theta` and that `ws` was made by a map with this `n`.
+    fn check_theta(&self, ws: &ChainWorkspace, theta: ColRef<'_, f64>) -> Result<(), ModelError> {
+        let n = self.joints.len();
+        check_shape("workspace", ws.real.axis.len(), 1, n, 1)?;
+        check_col("theta", theta, n)
+    }
+
+    fn check_out(&self, what: &'static str, out: &MatMut<'_, f64>) -> Result<(), ModelError> {
+        check_shape(what, out.nrows(), out.ncols(), TASK_DIM, self.joints.len())
+    }
+}
+
+/// Writes the 3-vector `v` (through `part`) into column `j` of `out`.
+fn write_column<T>(out: &mut MatMut<'_, f64>, j: usize, v: &Vector3<T>, part: impl Fn(&T) -> f64) {
+    for r in 0..TASK_DIM {
+        out[(r, j)] = part(&v[r]);
+    }
+}
+
+impl TaskMap for ChainTaskMap {
+    type Workspace = ChainWorkspace;
+
+    fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Always 3: the tool position.
+    fn task_dim(&self) -> usize {
+        TASK_DIM
+    }
+
+    fn workspace(&self) -> ChainWorkspace {
+        let n = self.joints.len();
+        ChainWorkspace {
+            real: Frames::new(n),
+            dual: Frames::new(n),
+        }
+    }
+
+    /// World position of the tool frame's origin `x(θ) = p` (m); `theta` n
+    /// (rad for revolute, m for prismatic joints), `out` 3.
+    fn position(
+        &self,
+        ws: &mut ChainWorkspace,
+        theta: ColRef<'_, f64>,
+        mut out: ColMut<'_, f64>,
+    ) -> Result<(), KinematicsError> {
+        self.check_theta(ws, theta)?;
+        check_shape("x output", out.nrows(), 1, TASK_DIM, 1)?;
+        let tip = self.place(|j| theta[j], &mut ws.real);
+        for r in 0..TASK_DIM {
+            out[r] = tip[r];
+        }
+        Ok(())
+    }
+
+    /// Jacobian, eq. (4), world frame (3×n): column `j` is `z_j × (p − p_j)`
+    /// for a revolute joint (m/rad) and `z_j` for a prismatic one (m/m).
+    fn jacobian(
+        &self,
+        ws: &mut ChainWorkspace,
+        theta: ColRef<'_, f64>,
+        mut out: MatMut<'_, f64>,
+    ) -> Result<(), KinematicsError> {
+        self.check_theta(ws, theta)?;
+        self.check_out("J output", &out)?;
+        let tip = self.place(|j| theta[j], &mut ws.real);
+        for j in 0..self.joints.len() {
+            write_column(&mut out, j, &self.column(&ws.real, &tip, j), |v| *v);
+        }
+        Ok(())
+    }
+
+    /// `J̇(θ, θ̇)` (3×n): with `ω_{j−1} = Σ_{k<j, revolute} z_k θ̇_k`,
+    /// `ż_j = ω_{j−1} × z_j` and `ṗ − ṗ_j = ω_{j−1} × (p − p_j) + Σ_{k≥j} J_k θ̇_k`,
+    /// column `j` is `ż_j × (p − p_j) + z_j × (ṗ − ṗ_j)` (revolute) or `ż_j`
+    /// (prismatic); `dtheta` n (rad/s or m/s).
+    fn jacobian_rate(
+        &self,
+        ws: &mut ChainWorkspace,
+        theta: ColRef<'_, f64>,
+        dtheta: ColRef<'_, f64>,
+        mut out: MatMut<'_, f64>,
+    ) -> Result<(), KinematicsError> {
+        self.check_theta(ws, theta)?;
+        check_col("dtheta", dtheta, self.joints.len())?;
+        self.check_out("Jdot output", &out)?;
+        let tip = self.place(|j| theta[j], &mut ws.real);
+        self.rate_columns(&mut ws.real, &tip, dtheta, |j, v| {
+            write_column(&mut out, j, &v, |v| *v);
+        });
+        Ok(())
+    }
+
+    /// `Σ_kl ∂²J/∂θ_k∂θ_l u_k w_l` (3×n): the derivative of `J̇(θ + s w, u)` at
+    /// `s = 0`, computed exactly by evaluating [`TaskMap::jacobian_rate`]'s
+    /// recursion in dual numbers at `θ + ε w` and keeping the `ε` part.
+    fn jacobian_second_rate(
+        &self,
+        ws: &mut ChainWorkspace,
+        theta: ColRef<'_, f64>,
+        u: ColRef<'_, f64>,
+        w: ColRef<'_, f64>,
+        mut out: MatMut<'_, f64>,
+    ) -> Result<(), KinematicsError> {
+        self.check_theta(ws, theta)?;
+        check_col("u", u, self.joints.len())?;
+        check_col("w", w, self.joints.len())?;
+        self.check_out("second-rate output", &out)?;
+        let tip = self.place(|j| Dual64::new(theta[j], w[j]), &mut ws.dual);
+        self.rate_columns(&mut ws.dual, &tip, u, |j, v| {
+            write_column(&mut out, j, &v, |v| v.eps);
+        });
+        Ok(())
+    }
+}
