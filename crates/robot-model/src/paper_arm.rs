@@ -89,13 +89,13 @@ fn inertia_of(phi: &[f64], t: &Trig) -> Mat3 {
 /// `Ṁ(θ,θ̇;φ)`: eq. (68)'s `M` with `(1, c2, c23, c3)` replaced by their time
 /// derivatives `(0, −s2θ̇2, −s23(θ̇2 + θ̇3), −s3θ̇3)`.
 fn inertia_rate_of(phi: &[f64], t: &Trig, dq: [f64; 3]) -> Mat3 {
-    printed_inertia(
-        phi,
-        0.0,
-        -t.s2 * dq[1],
-        -t.s23 * (dq[1] + dq[2]),
-        -t.s3 * dq[2],
-    )
+    let (one, c2, c23, c3) = inertia_rate_factors(t, dq);
+    printed_inertia(phi, one, c2, c23, c3)
+}
+
+/// The time derivatives `(0, −s2θ̇2, −s23(θ̇2 + θ̇3), −s3θ̇3)` of `(1, c2, c23, c3)`.
+fn inertia_rate_factors(t: &Trig, dq: [f64; 3]) -> (f64, f64, f64, f64) {
+    (0.0, -t.s2 * dq[1], -t.s23 * (dq[1] + dq[2]), -t.s3 * dq[2])
 }
 
 /// `N(θ,θ̇;φ) = V_m θ̇ + F_d θ̇`.
@@ -116,15 +116,91 @@ fn params(phi: ColRef<'_, f64>) -> [f64; PaperArm::NUM_PARAMETERS] {
     std::array::from_fn(|i| phi[i])
 }
 
-/// Writes column `i` of a regressor as `f(e_i)` (every term is linear in `φ`).
-fn regressor_columns(mut out: MatMut<'_, f64>, f: impl Fn(&[f64]) -> [f64; 3]) {
-    let mut unit = [0.0; PaperArm::NUM_PARAMETERS];
-    for i in 0..PaperArm::NUM_PARAMETERS {
-        unit[i] = 1.0;
-        let col = f(&unit);
-        unit[i] = 0.0;
+/// Writes `∂(M v)/∂φ` (3×9) for the inertia entries of [`printed_inertia`]
+/// at `(one, c2, c23, c3)`: `Y_M(θ, v)` for `(1, c2, c23, c3)`, `Y_Ṁ(θ, θ̇, v)`
+/// for their rates. Entry `(r, i)` is `Σ_j ∂m_rj/∂φ_i v_j`, read off eq. (68)
+/// (E1 corrected) term by term, in the order `j = 1, 2, 3`; the friction
+/// columns are zero.
+fn inertia_regressor_of(
+    one: f64,
+    c2: f64,
+    c23: f64,
+    c3: f64,
+    [v1, v2, v3]: [f64; 3],
+    mut out: MatMut<'_, f64>,
+) {
+    let rows = [
+        [
+            one * v1,
+            one * v2,
+            one * v3,
+            2.0 * c2 * v1 + c2 * v2,
+            2.0 * c23 * v1 + c23 * v2 + c23 * v3,
+            2.0 * c3 * v1 + 2.0 * c3 * v2 + c3 * v3,
+        ],
+        [
+            0.0,
+            one * v1 + one * v2,
+            one * v3,
+            c2 * v1,
+            c23 * v1,
+            2.0 * c3 * v1 + 2.0 * c3 * v2 + c3 * v3,
+        ],
+        [
+            0.0,
+            0.0,
+            one * v1 + one * v2 + one * v3,
+            0.0,
+            c23 * v1,
+            c3 * v1 + c3 * v2,
+        ],
+    ];
+    for (r, row) in rows.iter().enumerate() {
+        for (i, &entry) in row.iter().enumerate() {
+            out[(r, i)] = entry;
+        }
+        for i in 6..PaperArm::NUM_PARAMETERS {
+            out[(r, i)] = 0.0;
+        }
+    }
+}
+
+/// Writes `Y_N(θ, θ̇) = ∂(V_m θ̇ + F_d θ̇)/∂φ` (3×9): the columns of φ4, φ5, φ6
+/// are [`printed_coriolis`]'s matrices at unit parameters times `θ̇`, the
+/// friction columns `diag(θ̇)`, the columns of φ1…φ3 zero (eq. 68).
+fn nonlinear_regressor_of(t: &Trig, dq: [f64; 3], mut out: MatMut<'_, f64>) {
+    let (s2, s3, s23) = (t.s2, t.s3, t.s23);
+    let [d1, d2, d3] = dq;
+    // V_m(θ, θ̇; e_4), V_m(θ, θ̇; e_5), V_m(θ, θ̇; e_6), rows of eq. (68).
+    let v4: Mat3 = [
+        [-s2 * d2, -s2 * (d1 + d2), 0.0],
+        [s2 * d1, 0.0, 0.0],
+        [0.0; 3],
+    ];
+    let v5: Mat3 = [
+        [
+            -s23 * d2 - s23 * d3,
+            -s23 * (d1 + d2) - s23 * d3,
+            -s23 * (d1 + d3) - s23 * d2,
+        ],
+        [s23 * d1, 0.0, 0.0],
+        [s23 * d1, 0.0, 0.0],
+    ];
+    let v6: Mat3 = [
+        [-s3 * d3, -2.0 * s3 * d3, -s3 * (d1 + d3)],
+        [0.0, -s3 * d3, -s3 * (2.0 * d1 + d2 + d3)],
+        [s3 * d1, s3 * (2.0 * d1 + d2), 0.0],
+    ];
+    for (col, v) in [(3, &v4), (4, &v5), (5, &v6)] {
+        let n = apply(v, dq);
         for r in 0..3 {
-            out[(r, i)] = col[r];
+            out[(r, col)] = n[r];
+        }
+    }
+    for r in 0..3 {
+        for i in 0..3 {
+            out[(r, i)] = 0.0;
+            out[(r, 6 + i)] = if r == i { dq[r] } else { 0.0 };
         }
     }
 }
@@ -259,7 +335,7 @@ impl Dynamics for PaperArm {
 
     fn workspace(&self) {}
 
-    /// Column `i` is `M(θ; e_i) v`.
+    /// `∂(M(θ;φ) v)/∂φ` in closed form from eq. (68) (E1 corrected).
     fn inertia_regressor(
         &self,
         _ws: &mut (),
@@ -271,11 +347,11 @@ impl Dynamics for PaperArm {
         let v = joint("v", v)?;
         check_out("regressor output", &out, Self::NUM_PARAMETERS)?;
         let t = Trig::new(theta);
-        regressor_columns(out, |e| apply(&inertia_of(e, &t), v));
+        inertia_regressor_of(1.0, t.c2, t.c23, t.c3, v, out);
         Ok(())
     }
 
-    /// Column `i` is `N(θ,θ̇; e_i) = V_m(θ,θ̇; e_i) θ̇ + F_d(e_i) θ̇`.
+    /// `∂(V_m(θ,θ̇;φ) θ̇ + F_d θ̇)/∂φ` in closed form from eq. (68).
     fn nonlinear_regressor(
         &self,
         _ws: &mut (),
@@ -286,12 +362,11 @@ impl Dynamics for PaperArm {
         joint("theta", theta)?;
         let dq = joint("dtheta", dtheta)?;
         check_out("regressor output", &out, Self::NUM_PARAMETERS)?;
-        let t = Trig::new(theta);
-        regressor_columns(out, |e| nonlinear_of(e, &t, dq));
+        nonlinear_regressor_of(&Trig::new(theta), dq, out);
         Ok(())
     }
 
-    /// Column `i` is `Ṁ(θ,θ̇; e_i) v`.
+    /// `∂(Ṁ(θ,θ̇;φ) v)/∂φ` in closed form from eq. (68) (E1 corrected).
     fn inertia_rate_regressor(
         &self,
         _ws: &mut (),
@@ -305,7 +380,8 @@ impl Dynamics for PaperArm {
         let v = joint("v", v)?;
         check_out("regressor output", &out, Self::NUM_PARAMETERS)?;
         let t = Trig::new(theta);
-        regressor_columns(out, |e| apply(&inertia_rate_of(e, &t, dq), v));
+        let (one, c2, c23, c3) = inertia_rate_factors(&t, dq);
+        inertia_regressor_of(one, c2, c23, c3, v, out);
         Ok(())
     }
 
