@@ -48,7 +48,9 @@ const SAFE_EXPONENT: i32 = 500;
 /// Only the lower triangle of `a` is read; all of `a` is overwritten (it ends
 /// nearly diagonal). Accuracy: each eigenvalue to a small multiple of
 /// `ε ‖A‖_F` ([module docs](self)). Units: those of `a` for the eigenvalues;
-/// the eigenvectors are unit vectors.
+/// the eigenvectors are unit vectors. Up to k = 8 the sweeps run on a stack
+/// copy of fixed size (`[[f64; K]; K]`: loops unrolled, no bounds checks),
+/// above on the view itself; the arithmetic is the same either way.
 ///
 /// # Errors
 /// [`ModelError::Dimension`] if `a` is not square or `values`/`vectors` do not
@@ -66,20 +68,108 @@ pub fn eigen_in_place(
     if let Some(v) = vectors.as_ref() {
         check_shape("eigenvectors", v.nrows(), v.ncols(), k, k)?;
     }
-    let unscale = symmetrize_and_scale(a.as_mut())?;
-    if let Some(v) = vectors.as_mut() {
+    let (sweeps, unscale) = match k {
+        1 => diagonalize_fixed::<1>(a.as_mut(), vectors.as_mut())?,
+        2 => diagonalize_fixed::<2>(a.as_mut(), vectors.as_mut())?,
+        3 => diagonalize_fixed::<3>(a.as_mut(), vectors.as_mut())?,
+        4 => diagonalize_fixed::<4>(a.as_mut(), vectors.as_mut())?,
+        5 => diagonalize_fixed::<5>(a.as_mut(), vectors.as_mut())?,
+        6 => diagonalize_fixed::<6>(a.as_mut(), vectors.as_mut())?,
+        7 => diagonalize_fixed::<7>(a.as_mut(), vectors.as_mut())?,
+        8 => diagonalize_fixed::<8>(a.as_mut(), vectors.as_mut())?,
+        _ => diagonalize(&mut a, vectors.as_mut())?,
+    };
+    for i in 0..k {
+        values[i] = a[(i, i)] * unscale;
+    }
+    sort_ascending(values, vectors);
+    Ok(sweeps)
+}
+
+/// Square storage the Jacobi sweeps run on: a faer view, or a fixed-size
+/// column-major array (`a[j][i]` is entry `(i, j)`) whose size the compiler knows.
+trait Square {
+    fn dim(&self) -> usize;
+    fn at(&self, i: usize, j: usize) -> f64;
+    fn put(&mut self, i: usize, j: usize, value: f64);
+}
+
+impl Square for MatMut<'_, f64> {
+    fn dim(&self) -> usize {
+        self.nrows()
+    }
+    fn at(&self, i: usize, j: usize) -> f64 {
+        self[(i, j)]
+    }
+    fn put(&mut self, i: usize, j: usize, value: f64) {
+        self[(i, j)] = value;
+    }
+}
+
+impl<const K: usize> Square for [[f64; K]; K] {
+    fn dim(&self) -> usize {
+        K
+    }
+    fn at(&self, i: usize, j: usize) -> f64 {
+        self[j][i]
+    }
+    fn put(&mut self, i: usize, j: usize, value: f64) {
+        self[j][i] = value;
+    }
+}
+
+/// [`diagonalize`] on a K×K stack copy of `a` (lower triangle), written back
+/// to `a` and `vectors` afterwards.
+fn diagonalize_fixed<const K: usize>(
+    mut a: MatMut<'_, f64>,
+    vectors: Option<&mut MatMut<'_, f64>>,
+) -> Result<(usize, f64), ModelError> {
+    let mut fixed = [[0.0; K]; K];
+    for j in 0..K {
+        for i in j..K {
+            fixed[j][i] = a[(i, j)];
+        }
+    }
+    let mut fixed_vectors = [[0.0; K]; K];
+    let result = diagonalize(&mut fixed, vectors.is_some().then_some(&mut fixed_vectors));
+    for j in 0..K {
+        for i in 0..K {
+            a[(i, j)] = fixed[j][i];
+        }
+    }
+    if let Some(v) = vectors {
+        for j in 0..K {
+            for i in 0..K {
+                v[(i, j)] = fixed_vectors[j][i];
+            }
+        }
+    }
+    result
+}
+
+/// Cyclic Jacobi sweeps on the symmetric `a` (lower triangle read) until
+/// `off(A)² ≤ ε² ‖A‖_F²`, accumulating the rotations into `vectors` (set to the
+/// identity first) if given. Returns the sweeps used and the factor that
+/// restores the eigenvalues from the diagonal of `a` (see [`symmetrize_and_scale`]).
+fn diagonalize<S: Square, V: Square>(
+    a: &mut S,
+    mut vectors: Option<&mut V>,
+) -> Result<(usize, f64), ModelError> {
+    let k = a.dim();
+    let unscale = symmetrize_and_scale(a)?;
+    if let Some(v) = vectors.as_deref_mut() {
         for j in 0..k {
             for i in 0..k {
-                v[(i, j)] = if i == j { 1.0 } else { 0.0 };
+                v.put(i, j, if i == j { 1.0 } else { 0.0 });
             }
         }
     }
 
     let mut total = 0.0;
     for j in 0..k {
-        total += a[(j, j)] * a[(j, j)];
+        total += a.at(j, j) * a.at(j, j);
         for i in j + 1..k {
-            total += 2.0 * a[(i, j)] * a[(i, j)];
+            total += 2.0 * a.at(i, j) * a.at(i, j);
         }
     }
     let tolerance = f64::EPSILON * f64::EPSILON * total;
@@ -88,7 +178,7 @@ pub fn eigen_in_place(
         let mut off = 0.0;
         for j in 0..k {
             for i in j + 1..k {
-                off += 2.0 * a[(i, j)] * a[(i, j)];
+                off += 2.0 * a.at(i, j) * a.at(i, j);
             }
         }
         if off <= tolerance {
@@ -102,28 +192,23 @@ pub fn eigen_in_place(
         }
         for p in 0..k {
             for q in p + 1..k {
-                rotate(a.as_mut(), vectors.as_mut().map(|v| v.as_mut()), p, q);
+                rotate(a, vectors.as_deref_mut(), p, q);
             }
         }
         sweeps += 1;
     }
-
-    for i in 0..k {
-        values[i] = a[(i, i)] * unscale;
-    }
-    sort_ascending(values, vectors);
-    Ok(sweeps)
+    Ok((sweeps, unscale))
 }
 
 /// Copies the lower triangle of `a` onto its upper one, checking finiteness,
 /// and rescales `a` by an exact power of two if its entries are extreme;
 /// returns the factor that restores the original eigenvalues.
-fn symmetrize_and_scale(mut a: MatMut<'_, f64>) -> Result<f64, ModelError> {
-    let k = a.nrows();
+fn symmetrize_and_scale<S: Square>(a: &mut S) -> Result<f64, ModelError> {
+    let k = a.dim();
     let mut largest = 0.0f64;
     for j in 0..k {
         for i in j..k {
-            let value = a[(i, j)];
+            let value = a.at(i, j);
             if !value.is_finite() {
                 return Err(ModelError::NonFinite {
                     what: "symmetric matrix",
@@ -132,7 +217,7 @@ fn symmetrize_and_scale(mut a: MatMut<'_, f64>) -> Result<f64, ModelError> {
                 });
             }
             largest = largest.max(value.abs());
-            a[(j, i)] = value;
+            a.put(j, i, value);
         }
     }
     let lo = 2f64.powi(-SAFE_EXPONENT);
@@ -145,7 +230,7 @@ fn symmetrize_and_scale(mut a: MatMut<'_, f64>) -> Result<f64, ModelError> {
     let scale = 2f64.powi(-exponent);
     for j in 0..k {
         for i in 0..k {
-            a[(i, j)] *= scale;
+            a.put(i, j, a.at(i, j) * scale);
         }
     }
     Ok(2f64.powi(exponent))
@@ -153,14 +238,14 @@ fn symmetrize_and_scale(mut a: MatMut<'_, f64>) -> Result<f64, ModelError> {
 
 /// One Jacobi rotation `A ← Rᵀ A R` (and `V ← V R`) in the (p, q) plane that
 /// zeroes `a_pq` and `a_qp` of the symmetric `a`.
-fn rotate(mut a: MatMut<'_, f64>, vectors: Option<MatMut<'_, f64>>, p: usize, q: usize) {
-    let apq = a[(p, q)];
+fn rotate<S: Square, V: Square>(a: &mut S, vectors: Option<&mut V>, p: usize, q: usize) {
+    let apq = a.at(p, q);
     if apq == 0.0 {
         return;
     }
     // t = tan of the rotation angle, the smaller root of t² + 2θt − 1 = 0;
     // for huge θ, t ≈ 1/(2θ) (θ² would overflow).
-    let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
+    let theta = (a.at(q, q) - a.at(p, p)) / (2.0 * apq);
     let t = if theta.abs() > 1e150 {
         0.5 / theta
     } else {
@@ -168,26 +253,27 @@ fn rotate(mut a: MatMut<'_, f64>, vectors: Option<MatMut<'_, f64>>, p: usize, q:
     };
     let c = 1.0 / (t * t + 1.0).sqrt();
     let s = t * c;
-    for r in 0..a.nrows() {
+    for r in 0..a.dim() {
         if r != p && r != q {
-            let arp = a[(r, p)];
-            let arq = a[(r, q)];
-            a[(r, p)] = c * arp - s * arq;
-            a[(r, q)] = s * arp + c * arq;
-            a[(p, r)] = a[(r, p)];
-            a[(q, r)] = a[(r, q)];
+            let arp = a.at(r, p);
+            let arq = a.at(r, q);
+            let (new_rp, new_rq) = (c * arp - s * arq, s * arp + c * arq);
+            a.put(r, p, new_rp);
+            a.put(r, q, new_rq);
+            a.put(p, r, new_rp);
+            a.put(q, r, new_rq);
         }
     }
-    a[(p, p)] -= t * apq;
-    a[(q, q)] += t * apq;
-    a[(p, q)] = 0.0;
-    a[(q, p)] = 0.0;
-    if let Some(mut v) = vectors {
-        for r in 0..v.nrows() {
-            let vrp = v[(r, p)];
-            let vrq = v[(r, q)];
-            v[(r, p)] = c * vrp - s * vrq;
-            v[(r, q)] = s * vrp + c * vrq;
+    a.put(p, p, a.at(p, p) - t * apq);
+    a.put(q, q, a.at(q, q) + t * apq);
+    a.put(p, q, 0.0);
+    a.put(q, p, 0.0);
+    if let Some(v) = vectors {
+        for r in 0..v.dim() {
+            let vrp = v.at(r, p);
+            let vrq = v.at(r, q);
+            v.put(r, p, c * vrp - s * vrq);
+            v.put(r, q, s * vrp + c * vrq);
         }
     }
 }
