@@ -58,10 +58,26 @@ use selfmotion_model::check::check_col;
 /// Relative tolerance of the symmetry check on the certificate's matrices.
 const SYMMETRY_TOLERANCE: f64 = 1e-12;
 
+/// One nonzero entry `(A_{k,i})_{row,col}` of a block's coefficient matrices.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    parameter: usize,
+    row: usize,
+    col: usize,
+    value: f64,
+}
+
 /// One block `B_k(φ) = Σᵢ φᵢ A_{k,i}` with its evaluation buffers.
+///
+/// Only the nonzero entries of the `A_{k,i}` are kept, ordered by parameter,
+/// then column, then row: a body of a spatial chain enters 10 of the 77
+/// parameters, a planar arm's `K₀` one or two entries per parameter, so the
+/// evaluation costs O(nonzeros) instead of O(p · dim²). Exact zeros add
+/// nothing to a sum, so this computes what the dense sums compute, in the same
+/// order.
 #[derive(Debug)]
 struct Block {
-    coefficients: Vec<Mat<f64>>,
+    entries: Vec<Entry>,
     value: Mat<f64>,
     eigen: SymmetricEigen,
 }
@@ -139,8 +155,24 @@ impl AdmissibleSet {
                     }
                 }
             }
+            let mut entries = Vec::new();
+            for (parameter, a) in coefficients.iter().enumerate() {
+                for col in 0..dim {
+                    for row in 0..dim {
+                        let value = a[(row, col)];
+                        if value != 0.0 {
+                            entries.push(Entry {
+                                parameter,
+                                row,
+                                col,
+                                value,
+                            });
+                        }
+                    }
+                }
+            }
             checked.push(Block {
-                coefficients,
+                entries,
                 value: Mat::zeros(dim, dim),
                 eigen: SymmetricEigen::new(dim),
             });
@@ -191,13 +223,8 @@ impl AdmissibleSet {
         let mut argmin = 0;
         for (k, block) in self.blocks.iter_mut().enumerate() {
             block.value.fill(0.0);
-            for (i, a) in block.coefficients.iter().enumerate() {
-                let weight = phi[i];
-                for c in 0..a.ncols() {
-                    for r in 0..a.nrows() {
-                        block.value[(r, c)] += weight * a[(r, c)];
-                    }
-                }
+            for e in block.entries.iter().filter(|e| e.row >= e.col) {
+                block.value[(e.row, e.col)] += phi[e.parameter] * e.value;
             }
             block
                 .eigen
@@ -209,14 +236,9 @@ impl AdmissibleSet {
         }
         let block = &self.blocks[argmin];
         let v = block.eigen.min_vector();
-        for (i, a) in block.coefficients.iter().enumerate() {
-            let mut quadratic = 0.0;
-            for c in 0..a.ncols() {
-                for r in 0..a.nrows() {
-                    quadratic += v[r] * a[(r, c)] * v[c];
-                }
-            }
-            self.gradient[i] = quadratic;
+        self.gradient.fill(0.0);
+        for e in &block.entries {
+            self.gradient[e.parameter] += v[e.row] * e.value * v[e.col];
         }
         Ok(lowest - self.margin)
     }
