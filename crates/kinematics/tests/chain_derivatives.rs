@@ -9,7 +9,8 @@
 //! order `reach · ωᵏ` (`chain_fixtures::reach`), so the step `h = 10⁻² / ω`
 //! gives a truncation error `≈ (hω)⁴/30 ≈ 3·10⁻¹⁰` (first derivative) or
 //! `(hω)⁴/90` (second) relative to that scale, and rounding `≈ ε / (hω)` or
-//! `ε / (hω)²` (below `10⁻¹¹`). The tolerance is `10⁻⁸` times the scale.
+//! `ε / (hω)²` (below `10⁻¹¹`). The tolerance is `10⁻⁹` times the scale,
+//! three times the truncation bound.
 #![allow(non_snake_case)]
 
 mod chain_fixtures;
@@ -22,7 +23,7 @@ use proptest::prelude::*;
 use selfmotion_kinematics::TaskMap;
 
 /// Relative tolerance of the finite-difference checks (see the module doc).
-const TOL: f64 = 1e-8;
+const TOL: f64 = 1e-9;
 
 /// Fourth-order central second difference
 /// `f''(0) ≈ [−f(2h) + 16f(h) − 30f(0) + 16f(−h) − f(−2h)] / 12h²`,
