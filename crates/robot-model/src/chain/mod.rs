@@ -14,8 +14,11 @@
 //! Angles in rad, lengths in m, masses in kg, inertias in kg·m².
 
 mod body;
+mod dh;
+mod merge;
 
 pub use body::RigidBody;
+pub use dh::{DhLink, dh_transform, modified_dh_transform};
 
 use crate::ModelError;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
