@@ -62,4 +62,50 @@ pub enum ModelError {
         /// The number given.
         got: usize,
     },
+    /// A robot description could not be read: malformed XML, a missing
+    /// required element or attribute, an unreadable file, or a joint that
+    /// refers to a link that does not exist.
+    #[error("robot description: {why}")]
+    Urdf {
+        /// What went wrong, with the parser's message where there is one.
+        why: String,
+    },
+    /// A frame (URDF link) name that the description does not define.
+    #[error("unknown frame {name:?}; the frames are {known:?}")]
+    UnknownFrame {
+        /// The name asked for.
+        name: String,
+        /// Every frame the description defines.
+        known: Vec<String>,
+    },
+    /// A joint type the serial-chain model does not support (URDF `floating`,
+    /// `planar`, `spherical`).
+    #[error(
+        "joint {name:?} is of type {kind}, which a serial chain does not support (revolute, continuous, prismatic and fixed only)"
+    )]
+    UnsupportedJoint {
+        /// The joint's name.
+        name: String,
+        /// Its type, as written in the description.
+        kind: String,
+    },
+    /// The description is not one open serial chain from its root to the
+    /// tool: a link with two parents, a closed loop, several roots, or a
+    /// moving joint on a branch off the root-to-tool path.
+    #[error("not a serial chain at {name:?}: {why}")]
+    NotAChain {
+        /// The link or joint where the structure breaks.
+        name: String,
+        /// How it breaks.
+        why: &'static str,
+    },
+    /// The data of one named element (link or joint) of a description are
+    /// invalid.
+    #[error("{element}: {source}")]
+    InElement {
+        /// The element, for example `link "panda_link2"` or `joint "j1"`.
+        element: String,
+        /// What is wrong with it.
+        source: Box<ModelError>,
+    },
 }

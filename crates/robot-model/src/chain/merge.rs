@@ -1,5 +1,5 @@
-//! Moving a body's inertial data to another frame, as the DH constructors
-//! need when they change frames.
+//! Moving a body's inertial data to another frame and joining two bodies, as
+//! the URDF and DH constructors need when they change frames or merge links.
 
 use super::RigidBody;
 use crate::ModelError;
@@ -23,6 +23,30 @@ pub(super) fn express(body: &RigidBody, pose: &Isometry3<f64>) -> Result<RigidBo
         pose.transform_point(&body.com.into()).coords,
         inertia,
     )
+}
+
+/// The rigid union of `a` and `b`, both given in the same frame, named after
+/// `a`: `m = m_a + m_b`, `c = (m_a c_a + m_b c_b)/m`, and
+/// `I_c = Σ_k I_k + m_k ([d_k]ₓ[d_k]ₓᵀ)` with `d_k = c_k − c` (parallel-axis
+/// theorem). Two massless bodies give a massless body with its centre of mass
+/// at `a`'s.
+///
+/// # Errors
+/// [`ModelError::NonFinite`] or [`ModelError::NonPhysical`] from
+/// [`RigidBody::new`].
+#[cfg(feature = "urdf")]
+pub(super) fn combine(a: &RigidBody, b: &RigidBody) -> Result<RigidBody, ModelError> {
+    let mass = a.mass + b.mass;
+    if mass == 0.0 {
+        return Ok(a.clone());
+    }
+    let com = (a.com * a.mass + b.com * b.mass) / mass;
+    let shifted = |body: &RigidBody| {
+        let d = body.com - com;
+        body.inertia_com + (Matrix3::identity() * d.dot(&d) - d * d.transpose()) * body.mass
+    };
+    let inertia = symmetric(shifted(a) + shifted(b));
+    RigidBody::new(a.name.clone(), mass, com, inertia)
 }
 
 /// The symmetric part `(I + Iᵀ)/2`, which removes the rounding asymmetry of

@@ -16,6 +16,8 @@
 mod body;
 mod dh;
 mod merge;
+#[cfg(feature = "urdf")]
+mod urdf;
 
 pub use body::RigidBody;
 pub use dh::{DhLink, dh_transform, modified_dh_transform};
@@ -212,6 +214,16 @@ impl SerialChain {
     pub fn with_base(mut self, base: Isometry3<f64>) -> Result<Self, ModelError> {
         finite_pose("base pose", &base)?;
         self.base = base;
+        Ok(self)
+    }
+
+    /// The same chain with gravity `gravity` (m/s², world frame).
+    ///
+    /// # Errors
+    /// [`ModelError::NonFinite`] for a non-finite vector.
+    pub fn with_gravity(mut self, gravity: Vector3<f64>) -> Result<Self, ModelError> {
+        finite_vector("gravity", &gravity)?;
+        self.gravity = gravity;
         Ok(self)
     }
 
