@@ -70,6 +70,7 @@ mod planar_arm;
 pub mod symmetric_eigen;
 
 pub use certificate::InertiaCertificate;
+pub use chain::{ChainDynamics, ChainWorkspace, Friction};
 pub use dynamics::Dynamics;
 pub use error::ModelError;
 pub use paper_arm::PaperArm;

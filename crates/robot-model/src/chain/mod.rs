@@ -15,12 +15,17 @@
 
 mod body;
 mod dh;
+mod dynamics;
+mod frames;
 mod merge;
+mod regressor;
+mod rnea;
 #[cfg(feature = "urdf")]
 mod urdf;
 
 pub use body::RigidBody;
 pub use dh::{DhLink, dh_transform, modified_dh_transform};
+pub use dynamics::{ChainDynamics, ChainWorkspace, Friction};
 
 use crate::ModelError;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};

@@ -1,0 +1,106 @@
+//! The joint-torque regressor of a serial chain (Atkeson, An and Hollerbach
+//! 1986) and its inertia matrix, from the body-frame kinematics of
+//! [`Frames`], generic over the scalar.
+//!
+//! Body `i`'s Newton–Euler wrench `f_i = I_i a_i + v_i ×* I_i v_i` is linear
+//! in its 10 parameters `π_i`: `f_i = A_i(v_i, a_i) π_i` (6×10). Joint `j`
+//! carries `τ_j = Σ_{i≥j} S_jᵀ X*_{j←i} f_i = Σ_{i≥j} (X_{i←j} S_j)ᵀ A_i π_i`,
+//! so the regressor block of row `j`, body `i ≥ j`, is `s_{ij}ᵀ A_i` with
+//! `s_{ij} = X_{i←j} S_j` the joint axis carried out to body `i`. Writing
+//! `s = (s_ω, s_v)`, `b = a + ω × v` (classical acceleration of the origin)
+//! and `Ī` the inertia about the origin with `h = m c`, the 10 entries are
+//!
+//! ```text
+//! m:  s_v · b
+//! h:  b × s_ω + s_v × ω̇ + ω × (ω × s_v)
+//! Ī:  Lᵀ(ω̇) s_ω + Lᵀ(ω) (s_ω × ω),   L(w) ī = Ī w
+//! ```
+//!
+//! which is O(n²) small 3-vector operations, no 6×10 matrix formed.
+
+use super::frames::{Frames, Motion, Real};
+use nalgebra::{Matrix3, Vector3};
+
+/// Number of standard inertial parameters of one body.
+pub(crate) const BODY_PARAMETERS: usize = 10;
+
+/// `Lᵀ(w) u` in the order `[I_xx, I_xy, I_yy, I_xz, I_yz, I_zz]`: the
+/// coefficients of the inertia entries in `u · (Ī w)`.
+fn inertia_coefficients<T: Real>(w: &Vector3<T>, u: &Vector3<T>) -> [T; 6] {
+    [
+        u.x * w.x,
+        u.x * w.y + u.y * w.x,
+        u.y * w.y,
+        u.x * w.z + u.z * w.x,
+        u.y * w.z + u.z * w.y,
+        u.z * w.z,
+    ]
+}
+
+/// The 10 coefficients `s_{ij}ᵀ A_i` of `π_i` in joint `j`'s torque, for the
+/// carried axis `s` and body `i`'s velocity and acceleration.
+fn body_row<T: Real>(s: &Motion<T>, velocity: &Motion<T>, acceleration: &Motion<T>) -> [T; 10] {
+    let (w, v) = (&velocity.w, &velocity.v);
+    let dw = &acceleration.w;
+    let b = acceleration.v + w.cross(v);
+    let h = b.cross(&s.w) + s.v.cross(dw) + w.cross(&w.cross(&s.v));
+    let i1 = inertia_coefficients(dw, &s.w);
+    let i2 = inertia_coefficients(w, &s.w.cross(w));
+    [
+        s.v.dot(&b),
+        h.x,
+        h.y,
+        h.z,
+        i1[0] + i2[0],
+        i1[1] + i2[1],
+        i1[2] + i2[2],
+        i1[3] + i2[3],
+        i1[4] + i2[4],
+        i1[5] + i2[5],
+    ]
+}
+
+/// The inertial part of the regressor at the loaded state (after
+/// [`Frames::forward`]): calls `write(j, 10 i + c, Y_{j, 10 i + c})` for every
+/// `j ≤ i` (the entries with `j > i` are zero and not visited).
+pub(crate) fn body_regressor<T: Real>(
+    frames: &mut Frames<T>,
+    mut write: impl FnMut(usize, usize, T),
+) {
+    frames.for_each_body(|i, frames, carried| {
+        let (velocity, acceleration) = (&frames.velocity[i], &frames.acceleration[i]);
+        for (j, s) in carried.iter().enumerate() {
+            let row = body_row(s, velocity, acceleration);
+            for (c, value) in row.into_iter().enumerate() {
+                write(j, BODY_PARAMETERS * i + c, value);
+            }
+        }
+    });
+}
+
+/// The inertia matrix at the loaded positions (after [`Frames::forward`]):
+/// `M = Σ_i J_iᵀ I_i J_i`, `J_i = [s_{i1} … s_{ii}]` the body Jacobian of
+/// body `i` and `I_i` its spatial inertia at its origin built from
+/// `π_i = body_parameters(i)`. Calls `add(j, k, value)` for `j ≤ k` with the
+/// contributions to `M_jk` (and, by symmetry, `M_kj`); the caller sums them.
+pub(crate) fn inertia_matrix<T: Real>(
+    frames: &mut Frames<T>,
+    body_parameters: impl Fn(usize) -> [f64; 10],
+    mut add: impl FnMut(usize, usize, T),
+) {
+    frames.for_each_body(|i, _, carried| {
+        let [m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz] = body_parameters(i).map(T::from);
+        let inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+        let h = Vector3::new(hx, hy, hz);
+        for (k, sk) in carried.iter().enumerate() {
+            // I_i s_k = (Ī ω + h × v, m v − h × ω).
+            let force = Motion {
+                w: inertia * sk.w + h.cross(&sk.v),
+                v: sk.v * m - h.cross(&sk.w),
+            };
+            for (j, sj) in carried[..=k].iter().enumerate() {
+                add(j, k, sj.w.dot(&force.w) + sj.v.dot(&force.v));
+            }
+        }
+    });
+}
