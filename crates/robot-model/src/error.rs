@@ -52,6 +52,14 @@ pub enum ModelError {
         /// Iterations (sweeps) performed.
         iterations: usize,
     },
+    /// An operation that holds for all-revolute chains only met a prismatic joint.
+    #[error("{operation} needs revolute joints only; joint {joint} is prismatic")]
+    RevoluteOnly {
+        /// The operation (for example `"chain inertia certificate"`).
+        operation: &'static str,
+        /// Index of the first prismatic joint, from 1 at the base.
+        joint: usize,
+    },
     /// The model needs more joints than were given.
     #[error("a {what} needs at least {min} joints, got {got}")]
     TooFewJoints {

@@ -14,6 +14,7 @@
 //! Angles in rad, lengths in m, masses in kg, inertias in kg·m².
 
 mod body;
+mod certificate;
 mod dh;
 mod dynamics;
 mod frames;
