@@ -255,7 +255,8 @@ impl ChainDynamics {
         self.check_out("regressor output", &out, self.num_parameters())?;
         load(&mut ws.real, state, |i| state.theta[i]);
         out.fill(0.0);
-        body_regressor(&mut ws.real, |j, c, value| out[(j, c)] = value);
+        let at_rest = state.dtheta.is_none();
+        body_regressor(&mut ws.real, at_rest, |j, c, value| out[(j, c)] = value);
         if let Some(dtheta) = state.dtheta {
             for j in 0..n {
                 out[(j, BODY_PARAMETERS * n + j)] = dtheta[j];
@@ -386,7 +387,7 @@ impl Dynamics for ChainDynamics {
         self.check_out("regressor output", &out, self.num_parameters())?;
         Self::load_dual(ws, theta, dtheta, Some(v));
         out.fill(0.0);
-        body_regressor(&mut ws.dual, |j, c, value| out[(j, c)] = value.eps);
+        body_regressor(&mut ws.dual, true, |j, c, value| out[(j, c)] = value.eps);
         Ok(())
     }
 

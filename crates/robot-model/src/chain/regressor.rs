@@ -38,39 +38,46 @@ fn inertia_coefficients<T: Real>(w: &Vector3<T>, u: &Vector3<T>) -> [T; 6] {
 }
 
 /// The 10 coefficients `s_{ij}ᵀ A_i` of `π_i` in joint `j`'s torque, for the
-/// carried axis `s` and body `i`'s velocity and acceleration.
-fn body_row<T: Real>(s: &Motion<T>, velocity: &Motion<T>, acceleration: &Motion<T>) -> [T; 10] {
-    let (w, v) = (&velocity.w, &velocity.v);
+/// carried axis `s` and body `i`'s acceleration and velocity (`None` for a
+/// body at rest, which drops the velocity terms).
+fn body_row<T: Real>(
+    s: &Motion<T>,
+    acceleration: &Motion<T>,
+    velocity: Option<&Motion<T>>,
+) -> [T; 10] {
     let dw = &acceleration.w;
-    let b = acceleration.v + w.cross(v);
-    let h = b.cross(&s.w) + s.v.cross(dw) + w.cross(&w.cross(&s.v));
-    let i1 = inertia_coefficients(dw, &s.w);
-    let i2 = inertia_coefficients(w, &s.w.cross(w));
-    [
-        s.v.dot(&b),
-        h.x,
-        h.y,
-        h.z,
-        i1[0] + i2[0],
-        i1[1] + i2[1],
-        i1[2] + i2[2],
-        i1[3] + i2[3],
-        i1[4] + i2[4],
-        i1[5] + i2[5],
-    ]
+    let (b, i_coefficients) = match velocity {
+        None => (acceleration.v, inertia_coefficients(dw, &s.w)),
+        Some(Motion { w, v }) => {
+            let i1 = inertia_coefficients(dw, &s.w);
+            let i2 = inertia_coefficients(w, &s.w.cross(w));
+            (
+                acceleration.v + w.cross(v),
+                std::array::from_fn(|k| i1[k] + i2[k]),
+            )
+        }
+    };
+    let mut h = b.cross(&s.w) + s.v.cross(dw);
+    if let Some(Motion { w, .. }) = velocity {
+        h += w.cross(&w.cross(&s.v));
+    }
+    let [ixx, ixy, iyy, ixz, iyz, izz] = i_coefficients;
+    [s.v.dot(&b), h.x, h.y, h.z, ixx, ixy, iyy, ixz, iyz, izz]
 }
 
 /// The inertial part of the regressor at the loaded state (after
-/// [`Frames::forward`]): calls `write(j, 10 i + c, Y_{j, 10 i + c})` for every
+/// [`Frames::forward`]; `at_rest` if the loaded `q̇` is zero, which skips the
+/// velocity terms): calls `write(j, 10 i + c, Y_{j, 10 i + c})` for every
 /// `j ≤ i` (the entries with `j > i` are zero and not visited).
 pub(crate) fn body_regressor<T: Real>(
     frames: &mut Frames<T>,
+    at_rest: bool,
     mut write: impl FnMut(usize, usize, T),
 ) {
     frames.for_each_body(|i, frames, carried| {
-        let (velocity, acceleration) = (&frames.velocity[i], &frames.acceleration[i]);
+        let velocity = (!at_rest).then_some(&frames.velocity[i]);
         for (j, s) in carried.iter().enumerate() {
-            let row = body_row(s, velocity, acceleration);
+            let row = body_row(s, &frames.acceleration[i], velocity);
             for (c, value) in row.into_iter().enumerate() {
                 write(j, BODY_PARAMETERS * i + c, value);
             }
