@@ -18,10 +18,14 @@
 //!   corrected, 9 parameters in the paper's order;
 //! - [`PlanarArm`]: any planar arm of `n ≥ 2` revolute joints from physical
 //!   [`PlanarLink`]s, horizontal or vertical, in closed form with minimal
-//!   parameters.
+//!   parameters;
+//! - [`ChainDynamics`]: any spatial [`chain::SerialChain`] of revolute and
+//!   prismatic joints, 10 standard inertial parameters per body plus joint
+//!   friction, by Newton–Euler recursions (regressor and inverse dynamics).
 //!
-//! Both give an [`InertiaCertificate`]: a linear matrix inequality in `φ` that
-//! keeps `M(θ;φ)` positive definite for every `θ` (the paper's Remark 4).
+//! Each gives an [`InertiaCertificate`] (a chain if all its joints are
+//! revolute): a linear matrix inequality in `φ` that keeps `M(θ;φ)` positive
+//! definite for every `θ` (the paper's Remark 4).
 //!
 //! # Example
 //! Build the paper's arm, evaluate `M` and the regressor, and check eq. (3),
