@@ -15,14 +15,18 @@ use std::fmt::Write;
 
 const TOL: f64 = 1e-12;
 
-/// `<origin>` of a pose.
-fn origin_xml(pose: &Isometry3<f64>) -> String {
-    let t = pose.translation.vector;
-    let (r, p, y) = pose.rotation.euler_angles();
-    format!(
-        r#"<origin xyz="{} {} {}" rpy="{r} {p} {y}"/>"#,
-        t.x, t.y, t.z
-    )
+/// `<origin>` text of sampled `xyz` and `rpy`, and its pose by nalgebra's
+/// roll-pitch-yaw (the URDF convention, checked against hand-written
+/// matrices in `inertial_rpy_rotates_the_tensor` and
+/// `fixed_joint_between_moving_joints_folds_into_the_next_origin`). The text
+/// keeps the sampled angles: recovering them from the pose is ill-conditioned
+/// near pitch = ±π/2.
+fn sampled_origin(t: [f64; 3], r: [f64; 3]) -> (Isometry3<f64>, String) {
+    let pose = Isometry3::from_parts(
+        Translation3::new(t[0], t[1], t[2]),
+        UnitQuaternion::from_euler_angles(r[0], r[1], r[2]),
+    );
+    (pose, origin(t, r))
 }
 
 /// `<inertial>` of a body, centre of mass as origin, tensor in link axes.
@@ -44,8 +48,9 @@ fn inertial_xml(b: &RigidBody) -> String {
 }
 
 /// The URDF text of a chain: links `l0 … ln`, joints as in the chain
-/// (`continuous` for an unlimited revolute joint), and a fixed `tool` link.
-fn write_urdf(chain: &SerialChain) -> String {
+/// (`continuous` for an unlimited revolute joint) at the `<origin>` texts
+/// `origins`, and a fixed `tool` link at `tool`.
+fn write_urdf(chain: &SerialChain, origins: &[String], tool: &str) -> String {
     let mut xml = String::from(r#"<robot name="hand"><link name="l0"/>"#);
     for (i, (joint, b)) in chain.joints().iter().zip(chain.bodies()).enumerate() {
         let kind = match (joint.kind, joint.limits) {
@@ -63,7 +68,7 @@ fn write_urdf(chain: &SerialChain) -> String {
             k = i + 1,
             inertial = inertial_xml(b),
             name = joint.name,
-            origin = origin_xml(&joint.origin),
+            origin = origins[i],
         )
         .unwrap();
         if let Some([lo, hi]) = joint.limits {
@@ -83,27 +88,22 @@ fn write_urdf(chain: &SerialChain) -> String {
     write!(
         xml,
         r#"<link name="tool"/><joint name="tool_joint" type="fixed">{}<parent link="l{}"/><child link="tool"/></joint></robot>"#,
-        origin_xml(chain.tool()),
+        tool,
         chain.dof()
     )
     .unwrap();
     xml
 }
 
-fn any_pose() -> impl Strategy<Value = Isometry3<f64>> {
+fn any_pose() -> impl Strategy<Value = (Isometry3<f64>, String)> {
     (
         prop::array::uniform3(-0.5..0.5f64),
         prop::array::uniform3(-3.0..3.0f64),
     )
-        .prop_map(|(t, r)| {
-            Isometry3::from_parts(
-                Translation3::new(t[0], t[1], t[2]),
-                UnitQuaternion::from_euler_angles(r[0], r[1], r[2]),
-            )
-        })
+        .prop_map(|(t, r)| sampled_origin(t, r))
 }
 
-fn any_joint() -> impl Strategy<Value = Joint> {
+fn any_joint() -> impl Strategy<Value = (Joint, String)> {
     (
         0..3usize,
         any_pose(),
@@ -115,7 +115,7 @@ fn any_joint() -> impl Strategy<Value = Joint> {
     )
         .prop_filter_map(
             "zero axis",
-            |(kind, origin, axis, lo, hi, damping, coulomb)| {
+            |(kind, (origin, text), axis, lo, hi, damping, coulomb)| {
                 let axis = Vector3::from(axis);
                 if axis.norm() < 0.1 {
                     return None;
@@ -129,21 +129,25 @@ fn any_joint() -> impl Strategy<Value = Joint> {
                 joint.limits = (kind != 0).then_some([lo, hi]);
                 joint.damping = damping;
                 joint.coulomb = coulomb;
-                Some(joint)
+                Some((joint, text))
             },
         )
 }
 
-fn any_chain() -> impl Strategy<Value = (SerialChain, Vec<f64>)> {
+/// A random chain with its joint and tool `<origin>` texts, and a `q`.
+fn any_chain() -> impl Strategy<Value = (SerialChain, Vec<String>, String, Vec<f64>)> {
     prop::collection::vec((any_joint(), any_body()), 1..=7).prop_flat_map(|parts| {
         let n = parts.len();
-        let (mut joints, bodies): (Vec<_>, Vec<_>) = parts.into_iter().unzip();
+        let (joints, bodies): (Vec<_>, Vec<_>) = parts.into_iter().unzip();
+        let (mut joints, origins): (Vec<_>, Vec<_>) = joints.into_iter().unzip();
         for (i, j) in joints.iter_mut().enumerate() {
             j.name = format!("j{}", i + 1);
         }
         let chain = SerialChain::new(joints, bodies, Vector3::new(0.0, 0.0, -9.81)).unwrap();
-        (any_pose(), prop::collection::vec(-3.0..3.0f64, n))
-            .prop_map(move |(tool, q)| (chain.clone().with_tool("tool", tool).unwrap(), q))
+        (any_pose(), prop::collection::vec(-3.0..3.0f64, n)).prop_map(move |((tool, text), q)| {
+            let chain = chain.clone().with_tool("tool", tool).unwrap();
+            (chain, origins.clone(), text, q)
+        })
     })
 }
 
@@ -151,8 +155,8 @@ proptest! {
     /// A chain written as URDF and read back has the same joints, the same
     /// body and tool poses at random `q`, and the same inertial parameters.
     #[test]
-    fn hand_built_chain_round_trips((chain, q) in any_chain()) {
-        let read = SerialChain::from_urdf_str(&write_urdf(&chain), "tool").unwrap();
+    fn hand_built_chain_round_trips((chain, origins, tool, q) in any_chain()) {
+        let read = SerialChain::from_urdf_str(&write_urdf(&chain, &origins, &tool), "tool").unwrap();
         prop_assert_eq!(read.dof(), chain.dof());
         prop_assert_eq!(read.tool_name(), "tool");
         prop_assert_eq!(read.gravity(), chain.gravity());
@@ -439,35 +443,43 @@ fn loops_and_forests_are_refused() {
             .collect();
         format!(r#"<robot name="r">{links}{}</robot>"#, joints.concat())
     };
+    // The structure is checked before the tool is looked up.
     let cases = [
-        // a link with two parents
-        robot(
-            &["base", "a", "b"],
-            &[
-                joint("j1", "base", "a"),
-                joint("j2", "base", "b"),
-                joint("j3", "a", "b"),
-            ],
+        (
+            robot(
+                &["base", "a", "b"],
+                &[
+                    joint("j1", "base", "a"),
+                    joint("j2", "base", "b"),
+                    joint("j3", "a", "b"),
+                ],
+            ),
+            "two parent joints",
         ),
-        // every link has a parent
-        robot(&["a", "b"], &[joint("j1", "a", "b"), joint("j2", "b", "a")]),
-        // a loop beside the tree
-        robot(
-            &["base", "t", "a", "b"],
-            &[
-                joint("j1", "base", "t"),
-                joint("j2", "a", "b"),
-                joint("j3", "b", "a"),
-            ],
+        (
+            robot(&["a", "b"], &[joint("j1", "a", "b"), joint("j2", "b", "a")]),
+            "every link has a parent",
         ),
-        // two roots
-        robot(&["base", "t", "other"], &[joint("j1", "base", "t")]),
+        (
+            robot(
+                &["base", "t", "a", "b"],
+                &[
+                    joint("j1", "base", "t"),
+                    joint("j2", "a", "b"),
+                    joint("j3", "b", "a"),
+                ],
+            ),
+            "ancestors form a closed loop",
+        ),
+        (
+            robot(&["base", "t", "other"], &[joint("j1", "base", "t")]),
+            "second root",
+        ),
     ];
-    for xml in &cases {
-        let err =
-            SerialChain::from_urdf_str(xml, "t").or_else(|_| SerialChain::from_urdf_str(xml, "b"));
+    for (xml, expected) in &cases {
+        let err = SerialChain::from_urdf_str(xml, "t").unwrap_err();
         assert!(
-            matches!(err, Err(ModelError::NotAChain { .. })),
+            matches!(&err, ModelError::NotAChain { why, .. } if why.contains(expected)),
             "{xml}: {err:?}"
         );
     }
