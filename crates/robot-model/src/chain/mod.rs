@@ -14,8 +14,19 @@
 //! Angles in rad, lengths in m, masses in kg, inertias in kg·m².
 
 mod body;
+mod certificate;
+mod dh;
+mod dynamics;
+mod frames;
+mod merge;
+mod regressor;
+mod rnea;
+#[cfg(feature = "urdf")]
+mod urdf;
 
 pub use body::RigidBody;
+pub use dh::{DhLink, dh_transform, modified_dh_transform};
+pub use dynamics::{ChainDynamics, ChainWorkspace, Friction};
 
 use crate::ModelError;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
@@ -209,6 +220,16 @@ impl SerialChain {
     pub fn with_base(mut self, base: Isometry3<f64>) -> Result<Self, ModelError> {
         finite_pose("base pose", &base)?;
         self.base = base;
+        Ok(self)
+    }
+
+    /// The same chain with gravity `gravity` (m/s², world frame).
+    ///
+    /// # Errors
+    /// [`ModelError::NonFinite`] for a non-finite vector.
+    pub fn with_gravity(mut self, gravity: Vector3<f64>) -> Result<Self, ModelError> {
+        finite_vector("gravity", &gravity)?;
+        self.gravity = gravity;
         Ok(self)
     }
 
