@@ -20,6 +20,7 @@
 //! prediction error (34) is wrong. The form above is right for every `α > 0` and
 //! agrees with Appendix B at `α = 1` (the paper's run).
 
+use faer::reborrow::ReborrowMut;
 use faer::{MatMut, MatRef};
 
 /// Initial filter state, from eq. (31)'s `Y_f(t0) = 0` (ERRATA E2):
@@ -40,8 +41,9 @@ pub(crate) fn filtered_regressor(
     mut y_f: MatMut<'_, f64>,
 ) {
     for j in 0..p.ncols() {
-        for i in 0..p.nrows() {
-            y_f[(i, j)] = alpha * (p[(i, j)] + y_m[(i, j)]);
+        let out = y_f.rb_mut().col_mut(j).iter_mut();
+        for (o, (p_ij, y_ij)) in out.zip(p.col(j).iter().zip(y_m.col(j).iter())) {
+            *o = alpha * (p_ij + y_ij);
         }
     }
 }
@@ -54,8 +56,10 @@ pub(crate) fn filter_state_rate(
     mut p_dot: MatMut<'_, f64>,
 ) {
     for j in 0..y_f.ncols() {
-        for i in 0..y_f.nrows() {
-            p_dot[(i, j)] = -y_f[(i, j)] - y_mdot[(i, j)] + y_n[(i, j)];
+        let out = p_dot.rb_mut().col_mut(j).iter_mut();
+        let terms = y_f.col(j).iter().zip(y_mdot.col(j).iter());
+        for (o, ((f, d), n)) in out.zip(terms.zip(y_n.col(j).iter())) {
+            *o = -f - d + n;
         }
     }
 }

@@ -139,10 +139,12 @@ pub(crate) fn information_rate(
     }
     let p = w.ncols();
     for j in 0..p {
+        let w_j = w.col(j);
         for i in j..p {
+            // Column iterators: no per-entry bounds checks (p² of these products).
             let mut sum = 0.0;
-            for k in 0..w.nrows() {
-                sum += w[(k, i)] * w[(k, j)];
+            for (a, b) in w.col(i).iter().zip(w_j.iter()) {
+                sum += a * b;
             }
             r_dot[(i, j)] = weight * sum;
             r_dot[(j, i)] = weight * sum;
