@@ -4,6 +4,7 @@
 //! cost dominates a matrix–vector product, so these are plain loops; they are
 //! checked against faer's products in the unit tests below.
 
+use faer::reborrow::ReborrowMut;
 use faer::{ColMut, ColRef, MatRef};
 
 /// `out = beta · out + alpha · A x` (A is r×c, x has c rows, out r rows).
@@ -23,8 +24,8 @@ pub(crate) fn gemv(
     for j in 0..a.ncols() {
         let xj = alpha * x[j];
         if xj != 0.0 {
-            for i in 0..a.nrows() {
-                out[i] += a[(i, j)] * xj;
+            for (o, a_ij) in out.rb_mut().iter_mut().zip(a.col(j).iter()) {
+                *o += a_ij * xj;
             }
         }
     }
