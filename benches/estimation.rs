@@ -1,12 +1,190 @@
 //! Estimation-layer hot path: one `Estimator::evaluate` + `write_derivative`
-//! (eqs. 31–34, 46–47 with the projection) for the paper's arm (p = 9) and a
-//! 7-link horizontal planar arm (p = 20).
+//! (eqs. 31–34, 46–47 with the projection) for the paper's arm (p = 9), a
+//! 7-link horizontal planar arm (p = 20), and the same arm padded to the
+//! parameter count of a 7-DOF spatial chain (p = 77) with a certificate of the
+//! chain's shape (seven 4×4 blocks on a few parameters each, plus the arm's).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use faer::{Col, Mat};
+use faer::reborrow::ReborrowMut;
+use faer::{Col, ColMut, ColRef, Mat, MatMut};
 use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings};
-use selfmotion_model::{Dynamics, InertiaCertificate, PaperArm, PlanarArm, PlanarLink, Plane};
+use selfmotion_model::{
+    Dynamics, InertiaCertificate, ModelError, PaperArm, PlanarArm, PlanarLink, Plane,
+};
 use std::hint::black_box;
+
+/// Extra parameters of [`Padded`] (20 + 57 = 77) and their 4×4 blocks.
+const EXTRA: usize = 57;
+const EXTRA_BLOCKS: usize = 7;
+const PER_EXTRA_BLOCK: usize = 8;
+
+/// A synthetic model with p = 77: a planar arm (its M, N, Ṁ) plus `EXTRA`
+/// parameters that enter only `N`, each as `φ_i sin(θ_j + i/10) θ̇_j` in row
+/// `j = i mod n`. Linear in the parameters, with `M` from the arm alone.
+struct Padded {
+    arm: PlanarArm,
+}
+
+impl Padded {
+    fn base(&self) -> usize {
+        self.arm.num_parameters()
+    }
+
+    /// The arm's certificate padded with zero matrices, and seven 4×4 blocks
+    /// on the extra parameters (diagonal entries and the first row's
+    /// off-diagonals `(0, 1), (0, 2), (0, 3), (1, 2)`, eight parameters each);
+    /// the last extra parameter is free.
+    fn certificate(&self) -> InertiaCertificate {
+        let (n, base) = (self.arm.dof(), self.base());
+        let p = base + EXTRA;
+        let arm = self.arm.inertia_certificate();
+        let mut first = arm.blocks[0].clone();
+        first.resize(p, Mat::zeros(n, n));
+        let mut blocks = vec![first];
+        for b in 0..EXTRA_BLOCKS {
+            blocks.push(
+                (0..p)
+                    .map(|i| {
+                        let mut a = Mat::<f64>::zeros(4, 4);
+                        let local = i.wrapping_sub(base + b * PER_EXTRA_BLOCK);
+                        match local {
+                            0..4 => a[(local, local)] = 1.0,
+                            4..PER_EXTRA_BLOCK => {
+                                let (r, c) = [(0, 1), (0, 2), (0, 3), (1, 2)][local - 4];
+                                a[(r, c)] = 1.0;
+                                a[(c, r)] = 1.0;
+                            }
+                            _ => {}
+                        }
+                        a
+                    })
+                    .collect(),
+            );
+        }
+        InertiaCertificate {
+            blocks,
+            scale: arm.scale,
+        }
+    }
+
+    /// The arm's parameters, then 1 for the blocks' diagonals, 0.1 elsewhere.
+    fn parameters(&self) -> Col<f64> {
+        let phi = self.arm.parameters();
+        let base = self.base();
+        Col::from_fn(base + EXTRA, |i| {
+            if i < base {
+                phi[i]
+            } else if (i - base) % PER_EXTRA_BLOCK < 4 {
+                1.0
+            } else {
+                0.1
+            }
+        })
+    }
+}
+
+impl Dynamics for Padded {
+    type Workspace = <PlanarArm as Dynamics>::Workspace;
+
+    fn dof(&self) -> usize {
+        self.arm.dof()
+    }
+
+    fn num_parameters(&self) -> usize {
+        self.base() + EXTRA
+    }
+
+    fn workspace(&self) -> Self::Workspace {
+        self.arm.workspace()
+    }
+
+    fn inertia_regressor(
+        &self,
+        ws: &mut Self::Workspace,
+        theta: ColRef<'_, f64>,
+        v: ColRef<'_, f64>,
+        mut out: MatMut<'_, f64>,
+    ) -> Result<(), ModelError> {
+        let base = self.base();
+        out.rb_mut().subcols_mut(base, EXTRA).fill(0.0);
+        self.arm
+            .inertia_regressor(ws, theta, v, out.subcols_mut(0, base))
+    }
+
+    fn nonlinear_regressor(
+        &self,
+        ws: &mut Self::Workspace,
+        theta: ColRef<'_, f64>,
+        dtheta: ColRef<'_, f64>,
+        mut out: MatMut<'_, f64>,
+    ) -> Result<(), ModelError> {
+        let (n, base) = (self.dof(), self.base());
+        self.arm
+            .nonlinear_regressor(ws, theta, dtheta, out.rb_mut().subcols_mut(0, base))?;
+        let mut extra = out.subcols_mut(base, EXTRA);
+        extra.fill(0.0);
+        for i in 0..EXTRA {
+            let j = i % n;
+            extra[(j, i)] = (theta[j] + 0.1 * i as f64).sin() * dtheta[j];
+        }
+        Ok(())
+    }
+
+    fn inertia_rate_regressor(
+        &self,
+        ws: &mut Self::Workspace,
+        theta: ColRef<'_, f64>,
+        dtheta: ColRef<'_, f64>,
+        v: ColRef<'_, f64>,
+        mut out: MatMut<'_, f64>,
+    ) -> Result<(), ModelError> {
+        let base = self.base();
+        out.rb_mut().subcols_mut(base, EXTRA).fill(0.0);
+        self.arm
+            .inertia_rate_regressor(ws, theta, dtheta, v, out.subcols_mut(0, base))
+    }
+
+    fn inertia(
+        &self,
+        ws: &mut Self::Workspace,
+        theta: ColRef<'_, f64>,
+        phi: ColRef<'_, f64>,
+        out: MatMut<'_, f64>,
+    ) -> Result<(), ModelError> {
+        self.arm
+            .inertia(ws, theta, phi.subrows(0, self.base()), out)
+    }
+
+    fn nonlinear(
+        &self,
+        ws: &mut Self::Workspace,
+        theta: ColRef<'_, f64>,
+        dtheta: ColRef<'_, f64>,
+        phi: ColRef<'_, f64>,
+        mut out: ColMut<'_, f64>,
+    ) -> Result<(), ModelError> {
+        let (n, base) = (self.dof(), self.base());
+        self.arm
+            .nonlinear(ws, theta, dtheta, phi.subrows(0, base), out.rb_mut())?;
+        for i in 0..EXTRA {
+            let j = i % n;
+            out[j] += phi[base + i] * (theta[j] + 0.1 * i as f64).sin() * dtheta[j];
+        }
+        Ok(())
+    }
+
+    fn inertia_rate(
+        &self,
+        ws: &mut Self::Workspace,
+        theta: ColRef<'_, f64>,
+        dtheta: ColRef<'_, f64>,
+        phi: ColRef<'_, f64>,
+        out: MatMut<'_, f64>,
+    ) -> Result<(), ModelError> {
+        self.arm
+            .inertia_rate(ws, theta, dtheta, phi.subrows(0, self.base()), out)
+    }
+}
 
 fn bench_estimator<D: Dynamics>(
     c: &mut Criterion,
@@ -73,6 +251,9 @@ fn estimation(c: &mut Criterion) {
     let phi = arm.parameters();
     let certificate = arm.inertia_certificate();
     bench_estimator(c, "planar_7_link", &arm, &phi, certificate);
+    let padded = Padded { arm };
+    let (phi, certificate) = (padded.parameters(), padded.certificate());
+    bench_estimator(c, "padded_7_link_p77", &padded, &phi, certificate);
 }
 
 criterion_group!(benches, estimation);
