@@ -19,7 +19,7 @@ const DEPARTURES: &str = "\
 | filtered regressor, App. B (E2) | Ẏ_f = −αY_f + Y | Y_f = α(P + Y_M(θ,θ̇)), Ṗ = −Y_f − Y_Ṁ(θ,θ̇,θ̇) + Y_N | the printed form satisfies eq. (31) only for α = 1 (the paper's α, so the run is unchanged) |
 | φ_N, eq. (54) (E4) | + J_φ(g − θ̇ − z/α) | − J_φ(g − θ̇ − z/α) | only the minus sign gives eq. (55) |
 | φ̂(t0) (E3, E6) | 0 | the `--initial-estimate` (default ½φ), inside an admissible set | φ̂ = 0 makes M̂ = 0 singular; without a projection M̂ loses invertibility within 0.35 s |
-| projection (Remark 4) | unspecified | smooth least-squares projection onto {φ : λ_min(K₀(φ)) ≥ μ}, μ = ε = 1e-3 kg·m² | K₀ is the link-rate inertia at the stretched arm; M(θ;φ) ⪰ σ_min(T)² λ_min(K₀) I for every θ (a tight bound), so M̂ stays invertible with a stated margin |
+| projection (Remark 4) | unspecified | smooth least-squares projection onto {φ : 1/tr(K₀(φ)⁻¹) ≥ μ}, μ = ε = 1e-3 kg·m² | K₀ is the link-rate inertia at the stretched arm; M(θ;φ) ⪰ σ_min(T)² λ_min(K₀) I for every θ (a tight bound) and λ_min(K₀) ≥ 1/tr(K₀⁻¹), so M̂ stays invertible with a stated margin; 1/tr(K₀⁻¹) is concave and smooth where λ_min is not |
 | x_d(t0) (E7) | not given | x_d(t0) = x(θ(t0)) | e(t0) = 0 |
 | horizon (E7) | not given | [0, 40] s for the claims, [0, 100] s reported beside | x_d is infeasible within the joint limits for part of its second half (section below) |
 | integration | not given | Dormand–Prince 5(4), adaptive, samples every 0.01 s | |
@@ -96,8 +96,8 @@ pub fn write(o: &Options, pairs: &[(String, Run, Run)], t1: f64) -> Result<bool,
         md.push_str(&fmt_run_row(a));
         md.push_str(&fmt_run_row(b));
     }
-    md.push_str("\nA run that stops on its step budget has entered a transient in which ‖z‖ and the torque grow by an order of magnitude within milliseconds; the explicit integrator can follow it only with steps below 1e-5 s. In development the stop times were the same for every rtol from 1e-6 to 1e-10 and the identities hold up to them, so the transient belongs to the closed loop's solution, not to the integration; whether it is a finite-time escape or a fast transient a stiff integrator would pass is not settled. A plausible mechanism: with θ̇ ≈ c − z/α once y and p have decayed, the Coriolis terms of Y_f φ̃ make ż grow with z²·M⁻¹C(φ̃)/α, and the paper's arm has a small true inertia (λ_min(M) down to 0.0027 kg·m²); the paper's boundedness argument (Appendix C) takes z ∈ L∞ from V̇1 = −½zᵀz, which gives only z ∈ L2.\n");
-    md.push_str("\nEvery run is recorded every 0.01 s in `<run>.csv` (columns: t, θ, θ̇, x, x_d, e, β, y_a, φ̂, ‖z‖, y, ‖p‖, ‖τ_f − Y_f φ‖, τ, V1, ∫zᵀz, λ_min(M̂), σ_min(J), h(φ̂), projection weight).\n");
+    md.push_str("\nThe step budget is ten times what a completed run needs at this tolerance; a run that stops on it has entered a transient in which the adaptive step collapses. (An earlier admissible set, λ_min(K₀) ≥ μ, made the k_s = 2 run from ½φ stop at t ≈ 1.72 s: its gradient jumped where two eigenvalues of K₀ met on the boundary, φ̂ left the set and the loop blew up. The smooth set used now removed that stop.)\n");
+    md.push_str("\nEvery run is recorded every 0.01 s in `<run>.csv` (columns: t, θ, θ̇, x, x_d, e, β, y_a, φ̂, ‖z‖, y, ‖p‖, ‖τ_f − Y_f φ‖, τ, V1, ∫zᵀz, λ_min(M̂), σ_min(J), h(φ̂), projection weight, ∫ projection weight dt).\n");
 
     let mut all_hold = true;
     let mut figure_md = String::new();

@@ -11,8 +11,10 @@ pub const PAPER_END: f64 = 40.0;
 /// End of the extended window (s).
 pub const EXTENDED_END: f64 = 100.0;
 /// Step budget of one run: a run whose solution escapes makes the adaptive
-/// step shrink without end; the budget ends it (under a second of CPU).
-pub const MAX_STEPS: usize = 20_000;
+/// step shrink without end; the budget ends it (a few seconds of CPU). The
+/// paper's runs need about 20 000 steps per 100 s at rtol = 1e-9 and about
+/// 70 000 at 1e-10, so a stop on this budget means a collapsing step.
+pub const MAX_STEPS: usize = 200_000;
 
 /// One closed-loop run.
 pub struct Run {

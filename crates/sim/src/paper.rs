@@ -44,7 +44,8 @@ pub struct PaperOptions {
     pub gamma0: f64,
     /// Update law (the paper: least squares).
     pub update: Update,
-    /// Margin μ of the admissible set (kg·m²): `λ_min(K₀(φ̂)) ≥ μ`.
+    /// Margin μ of the admissible set (kg·m²): `1/tr(K₀(φ̂)⁻¹) ≥ μ`, so
+    /// `λ_min(K₀(φ̂)) ≥ μ`.
     pub margin: f64,
     /// Boundary layer ε of the projection (kg·m²).
     pub boundary_layer: f64,

@@ -100,7 +100,8 @@ pub struct PlanarScenario {
     pub gamma0: f64,
     /// φ̂(t0), as a fraction of the true `φ` or explicit values (order of [`PlanarArm`]).
     pub initial_estimate: InitialEstimate,
-    /// Margin μ of the admissible set (kg·m²): `λ_min(K₀(φ̂)) ≥ μ`.
+    /// Margin μ of the admissible set (kg·m²): `1/tr(K₀(φ̂)⁻¹) ≥ μ`, so
+    /// `λ_min(K₀(φ̂)) ≥ μ`.
     pub margin: f64,
     /// Boundary layer ε of the projection (kg·m²).
     pub boundary_layer: f64,
