@@ -10,8 +10,17 @@
 //! the same sign (both positive as in the paper, or both negative). A zero
 //! limit divides by zero, and limits on either side of 0 flip the sign (the
 //! factor is then positive *outside* the limits): both are rejected with
-//! [`ControlError::InvalidJointLimits`]. For such a joint, shift its
-//! coordinate (measure it from an offset) so that both limits are positive.
+//! [`ControlError::InvalidJointLimits`] by [`JointLimits::new`].
+//!
+//! ## Limits of any sign: [`JointLimits::normalized`] (a departure)
+//! Real arms have limits on both sides of zero (the Panda's joint 1 spans
+//! ±2.9 rad). [`JointLimits::normalized`] divides each factor by
+//! `((θᵢᵐᵃˣ − θᵢᵐⁱⁿ)/2)²` instead of `θᵢᵐⁱⁿθᵢᵐᵃˣ`:
+//! `fᵢ = (θᵢ − θᵢᵐⁱⁿ)(θᵢᵐᵃˣ − θᵢ) / ((θᵢᵐᵃˣ − θᵢᵐⁱⁿ)/2)²`, which is 1 at the
+//! middle of the range, positive exactly inside it and zero on a limit, for
+//! limits of any sign. Where (66) applies the two differ by the positive
+//! constant `Πᵢ θᵢᵐⁱⁿθᵢᵐᵃˣ / ((θᵢᵐᵃˣ − θᵢᵐⁱⁿ)/2)²`, so they have the same
+//! zero set, sign and gradient direction; `k_y` and `k_s` act on a rescaled β.
 //!
 //! ## β > 0 does not prove the limits hold (ERRATA E7)
 //! β is a product: two joints past a limit make two negative factors and β
@@ -25,11 +34,14 @@ use selfmotion_model::ModelError;
 use selfmotion_model::check::{check_col, check_shape};
 
 /// Joint-limit sub-task of eq. (66): `β = Πᵢ (1 − θᵢ/θᵢᵐᵃˣ)(θᵢ/θᵢᵐⁱⁿ − 1)`,
-/// positive strictly inside all limits, zero on a limit; limits in rad.
+/// positive strictly inside all limits, zero on a limit; limits in rad. Or its
+/// normalized form for limits of any sign ([module docs](self)).
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointLimits {
     min: Vec<f64>,
     max: Vec<f64>,
+    /// The divisor of each factor: `θᵢᵐⁱⁿθᵢᵐᵃˣ` (eq. 66) or `((θᵢᵐᵃˣ − θᵢᵐⁱⁿ)/2)²`.
+    scale: Vec<f64>,
 }
 
 /// Scratch memory of [`JointLimits::evaluate`](SubTask::evaluate): the factors
@@ -51,19 +63,7 @@ impl JointLimits {
     /// [`ControlError::InvalidJointLimits`] if `min ≥ max`, a limit is zero, or
     /// the limits lie on either side of zero (see the module docs).
     pub fn new(min: &[f64], max: &[f64]) -> Result<Self, ControlError> {
-        if min.is_empty() {
-            return Err(ModelError::Dimension {
-                what: "joint limits min",
-                expected_rows: 1,
-                expected_cols: 1,
-                rows: 0,
-                cols: 1,
-            }
-            .into());
-        }
-        check_shape("joint limits max", max.len(), 1, min.len(), 1)?;
-        check_col("joint limits min", ColRef::from_slice(min), min.len())?;
-        check_col("joint limits max", ColRef::from_slice(max), max.len())?;
+        check_limits(min, max)?;
         for (joint, (&lo, &hi)) in min.iter().zip(max).enumerate() {
             let reject = |rule| {
                 Err(ControlError::InvalidJointLimits {
@@ -73,21 +73,41 @@ impl JointLimits {
                     rule,
                 })
             };
-            if lo >= hi {
-                return reject("min must be < max");
-            }
             if lo == 0.0 || hi == 0.0 {
                 return reject("eq. (66) divides by each limit, so a limit must not be 0");
             }
             if lo * hi < 0.0 {
                 return reject(
-                    "eq. (66) needs both limits of the same sign (the paper takes them > 0); shift the joint coordinate",
+                    "eq. (66) needs both limits of the same sign (the paper takes them > 0); use JointLimits::normalized",
                 );
             }
         }
         Ok(Self {
             min: min.to_vec(),
             max: max.to_vec(),
+            scale: min.iter().zip(max).map(|(lo, hi)| lo * hi).collect(),
+        })
+    }
+
+    /// The normalized joint-limit sub-task for limits of any sign (a departure
+    /// from eq. (66), see the [module docs](self)):
+    /// `β = Πᵢ (θᵢ − θᵢᵐⁱⁿ)(θᵢᵐᵃˣ − θᵢ) / ((θᵢᵐᵃˣ − θᵢᵐⁱⁿ)/2)²`, 1 with every
+    /// joint mid-range, positive strictly inside all limits.
+    ///
+    /// # Errors
+    /// [`ModelError::Dimension`] if the lengths differ or are 0;
+    /// [`ModelError::NonFinite`] for a non-finite limit;
+    /// [`ControlError::InvalidJointLimits`] if `min ≥ max`.
+    pub fn normalized(min: &[f64], max: &[f64]) -> Result<Self, ControlError> {
+        check_limits(min, max)?;
+        Ok(Self {
+            min: min.to_vec(),
+            max: max.to_vec(),
+            scale: min
+                .iter()
+                .zip(max)
+                .map(|(lo, hi)| (0.5 * (hi - lo)).powi(2))
+                .collect(),
         })
     }
 
@@ -151,9 +171,11 @@ impl SubTask for JointLimits {
         }
     }
 
-    /// β of eq. (66) with its exact gradient and Hessian, O(n²), no division by
-    /// a factor (so exact on a limit, where a factor is 0). With
-    /// `fᵢ' = −(2θᵢ − θᵢᵐⁱⁿ − θᵢᵐᵃˣ)/(θᵢᵐⁱⁿθᵢᵐᵃˣ)` and `fᵢ'' = −2/(θᵢᵐⁱⁿθᵢᵐᵃˣ)`:
+    /// β of eq. (66) (or its normalized form) with its exact gradient and
+    /// Hessian, O(n²), no division by a factor (so exact on a limit, where a
+    /// factor is 0). With `fᵢ = −(θᵢ − θᵢᵐⁱⁿ)(θᵢ − θᵢᵐᵃˣ)/sᵢ`,
+    /// `fᵢ' = −(2θᵢ − θᵢᵐⁱⁿ − θᵢᵐᵃˣ)/sᵢ` and `fᵢ'' = −2/sᵢ` (sᵢ = θᵢᵐⁱⁿθᵢᵐᵃˣ for
+    /// (66), ((θᵢᵐᵃˣ − θᵢᵐⁱⁿ)/2)² normalized):
     /// `∂β/∂θᵢ = fᵢ' Π_{k≠i} f_k`, `∂²β/∂θᵢ² = fᵢ'' Π_{k≠i} f_k`,
     /// `∂²β/∂θᵢ∂θⱼ = fᵢ' fⱼ' Π_{k≠i,j} f_k` (i ≠ j).
     fn evaluate(
@@ -168,7 +190,7 @@ impl SubTask for JointLimits {
         check_shape("joint-limits workspace", ws.factor.len(), 1, n, 1)?;
         for i in 0..n {
             let (lo, hi, t) = (self.min[i], self.max[i], theta[i]);
-            let scale = lo * hi;
+            let scale = self.scale[i];
             ws.factor[i] = -(t - lo) * (t - hi) / scale;
             ws.slope[i] = -(2.0 * t - lo - hi) / scale;
         }
@@ -183,7 +205,7 @@ impl SubTask for JointLimits {
         for i in 0..n {
             let others = ws.prefix[i] * ws.suffix[i + 1];
             out.gradient[i] = ws.slope[i] * others;
-            out.hessian[(i, i)] = -2.0 / (self.min[i] * self.max[i]) * others;
+            out.hessian[(i, i)] = -2.0 / self.scale[i] * others;
             // Π_{k≠i,j} f_k = prefix[i] · (Π_{i<k<j} f_k) · suffix[j+1], j > i.
             let mut between = 1.0;
             for j in i + 1..n {
@@ -195,4 +217,32 @@ impl SubTask for JointLimits {
         }
         Ok(())
     }
+}
+
+/// Lengths, finiteness and `min < max` for every joint.
+fn check_limits(min: &[f64], max: &[f64]) -> Result<(), ControlError> {
+    if min.is_empty() {
+        return Err(ModelError::Dimension {
+            what: "joint limits min",
+            expected_rows: 1,
+            expected_cols: 1,
+            rows: 0,
+            cols: 1,
+        }
+        .into());
+    }
+    check_shape("joint limits max", max.len(), 1, min.len(), 1)?;
+    check_col("joint limits min", ColRef::from_slice(min), min.len())?;
+    check_col("joint limits max", ColRef::from_slice(max), max.len())?;
+    for (joint, (&lo, &hi)) in min.iter().zip(max).enumerate() {
+        if lo >= hi {
+            return Err(ControlError::InvalidJointLimits {
+                joint,
+                min: lo,
+                max: hi,
+                rule: "min must be < max",
+            });
+        }
+    }
+    Ok(())
 }

@@ -126,6 +126,77 @@ proptest! {
     }
 }
 
+/// The normalized form written once for dual numbers, from its definition.
+struct NormalizedProduct<const N: usize> {
+    min: [f64; N],
+    max: [f64; N],
+}
+
+impl<const N: usize> Objective<N> for NormalizedProduct<N> {
+    fn beta<D: DualNum<Primitive = f64> + Copy>(&self, theta: &SVector<D, N>) -> D {
+        (0..N).fold(D::from(1.0), |acc, i| {
+            let half = 0.5 * (self.max[i] - self.min[i]);
+            acc * ((theta[i] - self.min[i]) * (-theta[i] + self.max[i]) / (half * half))
+        })
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// `JointLimits::normalized` for limits of any sign (min anywhere in
+    /// [−3, 1], the range 0.1–4 wide): derivatives equal num-dual's, β = 1 with
+    /// every joint mid-range, β > 0 strictly inside and 0 on a limit.
+    #[test]
+    fn normalized_limits_of_any_sign(
+        lo in prop::array::uniform4(-3.0f64..1.0),
+        width in prop::array::uniform4(0.1f64..4.0),
+        s in prop::array::uniform4(-0.5f64..1.5),
+        inside in prop::array::uniform4(0.01f64..0.99),
+        joint in 0usize..4,
+    ) {
+        let (min, max) = limits(lo, width, false);
+        let analytic = JointLimits::normalized(&min, &max).unwrap();
+        let automatic = UserSubTask::new(NormalizedProduct { min, max });
+        let mut ws = analytic.workspace();
+        let theta = at_fractions(&min, &max, s);
+        let a = eval_at(&analytic, &mut ws, &theta);
+        let b = eval_at(&automatic, &mut (), &theta);
+        assert_eval_close(&a, &b, 1e-12, "normalized vs num-dual");
+        let middle = eval_at(&analytic, &mut ws, &at_fractions(&min, &max, [0.5; 4])).beta;
+        prop_assert!((middle - 1.0).abs() < 1e-14);
+        let mut theta = at_fractions(&min, &max, inside);
+        prop_assert!(eval_at(&analytic, &mut ws, &theta).beta > 0.0);
+        theta[joint] = max[joint];
+        prop_assert!(eval_at(&analytic, &mut ws, &theta).beta.abs() < 1e-15);
+    }
+
+    /// Where eq. (66) applies (limits of one sign), the normalized β is eq.
+    /// (66)'s times the constant `Πᵢ θᵢᵐⁱⁿθᵢᵐᵃˣ / ((θᵢᵐᵃˣ − θᵢᵐⁱⁿ)/2)²`, and so
+    /// are its gradient and Hessian.
+    #[test]
+    fn normalized_is_a_constant_multiple_of_eq_66(
+        lo in prop::array::uniform3(0.05f64..2.0),
+        width in prop::array::uniform3(0.1f64..4.0),
+        s in prop::array::uniform3(-0.5f64..1.5),
+        negative in any::<bool>(),
+    ) {
+        let (min, max) = limits(lo, width, negative);
+        let paper = JointLimits::new(&min, &max).unwrap();
+        let normalized = JointLimits::normalized(&min, &max).unwrap();
+        let factor: f64 = (0..3)
+            .map(|i| min[i] * max[i] / (0.5 * (max[i] - min[i])).powi(2))
+            .product();
+        let theta = at_fractions(&min, &max, s);
+        let mut a = eval_at(&paper, &mut paper.workspace(), &theta);
+        let b = eval_at(&normalized, &mut normalized.workspace(), &theta);
+        a.beta *= factor;
+        a.gradient *= faer::Scale(factor);
+        a.hessian *= faer::Scale(factor);
+        assert_eval_close(&a, &b, 1e-12, "scaled (66) vs normalized");
+    }
+}
+
 /// ERRATA E7: with two joints past a limit β is positive again, so β > 0 does
 /// not prove the limits hold; `within` and `margins` see the violations.
 #[test]
@@ -213,6 +284,19 @@ fn bad_limits_are_errors() {
         rejected(&[], &[]),
         ControlError::Argument(ModelError::Dimension { .. })
     ));
+    // The normalized form takes limits of any sign but still checks them.
+    assert!(JointLimits::normalized(&[-1.0, 0.0], &[1.0, 2.0]).is_ok());
+    for (min, max) in [
+        (vec![1.0], vec![1.0]),
+        (vec![f64::NAN], vec![1.0]),
+        (vec![0.5, 0.5], vec![1.0]),
+        (vec![], vec![]),
+    ] {
+        assert!(
+            JointLimits::normalized(&min, &max).is_err(),
+            "{min:?} {max:?}"
+        );
+    }
 }
 
 #[test]
