@@ -1,0 +1,150 @@
+//! The shipped Franka Emika Panda (robots/panda.urdf, n = 7, p = 77): recursive
+//! Newton–Euler inverse dynamics, the full regressor `Y`, `M`, the tool
+//! position's `J` with `J̇`, `Redundancy::update` on the 3×7 Jacobian, and one
+//! full `Controller::step` (estimator with least squares and the projection,
+//! joint-limit sub-task, m = 3). Issue 6's target for the step: 15 µs.
+#![allow(missing_docs)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use faer::{Col, Mat};
+use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits, Reference};
+use selfmotion_estimation::AdmissibleSet;
+use selfmotion_kinematics::{ChainTaskMap, Redundancy, TaskMap};
+use selfmotion_model::chain::SerialChain;
+use selfmotion_model::{ChainDynamics, Dynamics, Friction};
+use std::hint::black_box;
+
+const URDF: &str = include_str!("../robots/panda.urdf");
+
+fn panda(c: &mut Criterion) {
+    let chain = SerialChain::from_urdf_str(URDF, "panda_tool").unwrap();
+    let model = ChainDynamics::new(chain.clone(), Friction::Viscous).unwrap();
+    let task = ChainTaskMap::new(&chain).unwrap();
+    let (n, p, m) = (model.dof(), model.num_parameters(), task.task_dim());
+    let limits = chain.limits().unwrap();
+    let theta = Col::<f64>::from_fn(n, |i| 0.5 * (limits[i][0] + limits[i][1]) + 0.1);
+    let dtheta = Col::<f64>::from_fn(n, |i| 0.3 - 0.08 * i as f64);
+    let ddtheta = Col::<f64>::from_fn(n, |i| 1.0 - 0.25 * i as f64);
+    let phi = model.parameters();
+    let mut ws = model.workspace();
+    let mut y = Mat::<f64>::zeros(n, p);
+    let mut mass = Mat::<f64>::zeros(n, n);
+    let mut tau = Col::<f64>::zeros(n);
+    let mut g = c.benchmark_group("panda n=7 p=77");
+    g.bench_function("inverse dynamics (RNEA)", |b| {
+        b.iter(|| {
+            model
+                .inverse_dynamics(
+                    &mut ws,
+                    black_box(theta.as_ref()),
+                    dtheta.as_ref(),
+                    ddtheta.as_ref(),
+                    phi.as_ref(),
+                    tau.as_mut(),
+                )
+                .unwrap()
+        })
+    });
+    g.bench_function("regressor Y", |b| {
+        b.iter(|| {
+            model
+                .regressor(
+                    &mut ws,
+                    black_box(theta.as_ref()),
+                    dtheta.as_ref(),
+                    ddtheta.as_ref(),
+                    y.as_mut(),
+                )
+                .unwrap()
+        })
+    });
+    g.bench_function("M", |b| {
+        b.iter(|| {
+            model
+                .inertia(
+                    &mut ws,
+                    black_box(theta.as_ref()),
+                    phi.as_ref(),
+                    mass.as_mut(),
+                )
+                .unwrap()
+        })
+    });
+    let mut tws = task.workspace();
+    let (mut jac, mut jac_rate) = (Mat::<f64>::zeros(m, n), Mat::<f64>::zeros(m, n));
+    g.bench_function("J and J̇", |b| {
+        b.iter(|| {
+            task.jacobian(&mut tws, black_box(theta.as_ref()), jac.as_mut())
+                .unwrap();
+            task.jacobian_rate(&mut tws, theta.as_ref(), dtheta.as_ref(), jac_rate.as_mut())
+                .unwrap();
+        })
+    });
+    let mut redundancy = Redundancy::new(n, m).unwrap();
+    g.bench_function("Redundancy::update", |b| {
+        b.iter(|| {
+            redundancy
+                .update(black_box(jac.as_ref()), jac_rate.as_ref(), 1e-3)
+                .unwrap()
+        })
+    });
+
+    // The admissible set at a quarter of the true parameters' H(φ) = 1/Σtr(B_k⁻¹).
+    let certificate = model.inertia_certificate(0.1).unwrap();
+    let h_true = AdmissibleSet::new(certificate.clone(), 1e-12, 1e-12)
+        .unwrap()
+        .evaluate(phi.as_ref())
+        .unwrap()
+        + 1e-12;
+    let set = AdmissibleSet::new(certificate, 0.25 * h_true, 0.25 * h_true).unwrap();
+    let sub_task = JointLimits::normalized(
+        &limits.iter().map(|l| l[0]).collect::<Vec<_>>(),
+        &limits.iter().map(|l| l[1]).collect::<Vec<_>>(),
+    )
+    .unwrap();
+    let mut ctl = Controller::new(
+        model.clone(),
+        task.clone(),
+        sub_task,
+        Gains::paper(),
+        set,
+        EstimatorChoice::default(),
+    )
+    .unwrap();
+    let mut state = vec![0.0; ctl.layout().dim()];
+    let phi_hat0 = &phi * faer::Scale(0.8);
+    ctl.initial_state(
+        theta.as_ref(),
+        dtheta.as_ref(),
+        phi_hat0.as_ref(),
+        Mat::identity(p, p).as_ref(),
+        &mut state,
+    )
+    .unwrap();
+    let mut x = Col::<f64>::zeros(m);
+    task.position(&mut tws, theta.as_ref(), x.as_mut()).unwrap();
+    let dx_d = Col::<f64>::from_fn(m, |i| 0.05 * (i as f64 + 1.0));
+    let ddx_d = Col::<f64>::from_fn(m, |i| -0.01 * i as f64);
+    let mut dstate = vec![0.0; state.len()];
+    g.bench_function("Controller::step (m = 3, joint limits)", |b| {
+        b.iter(|| {
+            let reference = Reference {
+                position: black_box(x.as_ref()),
+                velocity: dx_d.as_ref(),
+                acceleration: ddx_d.as_ref(),
+            };
+            ctl.step(
+                black_box(theta.as_ref()),
+                dtheta.as_ref(),
+                reference,
+                &state,
+                &mut dstate,
+            )
+            .unwrap()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, panda);
+criterion_main!(benches);
