@@ -14,6 +14,15 @@
 //! its explicit steps can leave the SPD cone), while (47) is the same
 //! equation with a right-hand side independent of the state. Both describe the
 //! same `Γ(t)` in exact arithmetic.
+//!
+//! **The factor of `R` is recomputed every evaluation** (about p³/6 flops: at
+//! p = 77, faer's LLT and solves are about a fifth of the 47 µs evaluation,
+//! benches/estimation.rs). It cannot be kept between evaluations: each
+//! right-hand-side evaluation sees whatever `R` the integrator's stage holds,
+//! not an update of the last one. Integrating the factor `L` itself instead of
+//! `R` would avoid it, but `L̇` is not linear in the data and explicit steps no
+//! longer keep `R = LLᵀ` exactly the integral of `WᵀW ⪰ 0` (nor `L`
+//! nonsingular), which is what makes `R` stay SPD here; so `R` stays the state.
 
 use crate::EstimationError;
 use crate::spd_factor::SpdFactor;
