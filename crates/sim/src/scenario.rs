@@ -157,7 +157,7 @@ impl PlanarScenario {
 
 /// The sum of `terms` shifted to start at `x0` at t = 0: offsets
 /// `x0ᵢ − Σ_{k on i} aₖ sin ψₖ`, so `x_d(0) = x0`.
-fn starting_sines(x0: &[f64], terms: &[SineTerm]) -> Result<SumOfSines, ScenarioError> {
+pub(crate) fn starting_sines(x0: &[f64], terms: &[SineTerm]) -> Result<SumOfSines, ScenarioError> {
     // Validates the terms (coordinates, finiteness) before they are summed.
     SumOfSines::new(x0.to_vec(), terms.to_vec())?;
     let mut offsets = x0.to_vec();
@@ -167,8 +167,11 @@ fn starting_sines(x0: &[f64], terms: &[SineTerm]) -> Result<SumOfSines, Scenario
     Ok(SumOfSines::new(offsets, terms.to_vec())?)
 }
 
-/// A planar-task loop with joint limits whose plant and controller model are the same `A`.
-pub(crate) type SameModelLoop<A, R> = ClosedLoop<A, A, PlanarTaskMap, JointLimits, R>;
+/// A loop with joint limits whose plant and controller model are the same `A`, task map `T`.
+pub(crate) type SameModelLoop<A, T, R> = ClosedLoop<A, A, T, JointLimits, R>;
+
+/// A built [`SameModelLoop`] with its initial state.
+pub(crate) type LoopAndState<A, T, R> = (SameModelLoop<A, T, R>, Vec<f64>);
 
 /// The adaptation choices every ready-made scenario shares.
 pub(crate) struct Adaptation<'a> {
@@ -187,23 +190,24 @@ pub(crate) struct Adaptation<'a> {
 }
 
 /// Builds the loop of `arm` as both plant and controller model (true
-/// parameters `phi`, admissible set from `certificate`), with the planar
-/// `task`, joint `limits`, the reference made by `trajectory` from the tip
+/// parameters `phi`, admissible set from `certificate`), with the
+/// `task` map, joint `limits`, the reference made by `trajectory` from the tip
 /// `x(θ0)`, and the initial state at t0 = 0 from `θ0`, `θ̇0`, φ̂(t0) and
 /// `Γ(t0) = γ I`.
-pub(crate) fn assemble<A, R>(
+pub(crate) fn assemble<A, T, R>(
     arm: A,
     phi: Col<f64>,
     certificate: InertiaCertificate,
-    task: PlanarTaskMap,
+    task: T,
     limits: JointLimits,
     adaptation: &Adaptation<'_>,
     theta0: &[f64],
     dtheta0: &[f64],
     trajectory: impl FnOnce(&[f64]) -> Result<R, ScenarioError>,
-) -> Result<(SameModelLoop<A, R>, Vec<f64>), ScenarioError>
+) -> Result<LoopAndState<A, T, R>, ScenarioError>
 where
     A: Dynamics + Clone,
+    T: TaskMap + Clone,
     R: Trajectory,
 {
     let set = AdmissibleSet::new(certificate, adaptation.margin, adaptation.boundary_layer)
