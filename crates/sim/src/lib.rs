@@ -53,6 +53,7 @@
 //! # Ok::<(), selfmotion_sim::SimError>(())
 //! ```
 
+pub mod chain_scenario;
 pub mod closed_loop;
 pub mod error;
 pub mod feasibility;
@@ -63,6 +64,10 @@ pub mod run;
 pub mod scenario;
 pub mod trajectory;
 
+pub use chain_scenario::{
+    ChainEstimate, ChainLoop, ChainScenario, ChainScenarioError, ChainSetup, Curve, CurveShape,
+    RobotSource,
+};
 pub use closed_loop::{ClosedLoop, LoopError, LoopLayout};
 pub use error::SimError;
 pub use ode::{
