@@ -20,17 +20,21 @@ pub fn check_col(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(
             cols: 1,
         });
     }
-    for i in 0..len {
-        let value = v[i];
-        if !value.is_finite() {
-            return Err(ModelError::NonFinite {
-                what,
-                index: i,
-                value,
-            });
-        }
+    // Fast path: one pass that the compiler can vectorize; the index of the
+    // offending entry is searched only on failure.
+    let all_finite = match v.try_as_col_major() {
+        Some(contiguous) => contiguous.as_slice().iter().all(|x| x.is_finite()),
+        None => v.iter().all(|x| x.is_finite()),
+    };
+    if all_finite {
+        return Ok(());
     }
-    Ok(())
+    let index = (0..len).find(|&i| !v[i].is_finite()).unwrap_or(0);
+    Err(ModelError::NonFinite {
+        what,
+        index,
+        value: v[index],
+    })
 }
 
 /// Checks that `m` is `rows`×`cols` and holds only finite entries.
