@@ -135,7 +135,10 @@ pub(crate) fn regressor_times_error(w: MatRef<'_, f64>, z: ColRef<'_, f64>, d: C
 
 /// Information rate, eq. (47), scaled by `weight ∈ [0, 1]` (the projection's
 /// share, `1` when it does not act): `Ṙ = weight · Wᵀ W` for least squares, `0`
-/// for the gradient law. Computed entry by entry so that `Ṙ` is exactly symmetric.
+/// for the gradient law. The lower triangle comes from one matrix product
+/// (p²n flops, faer's blocked kernel: at p = 77 the entry-by-entry dot products
+/// of length n took a fifth of a controller step) and is mirrored, so that `Ṙ`
+/// is exactly symmetric.
 pub(crate) fn information_rate(
     update: Update,
     w: MatRef<'_, f64>,
@@ -147,16 +150,17 @@ pub(crate) fn information_rate(
         return;
     }
     let p = w.ncols();
+    matmul(
+        r_dot.rb_mut(),
+        Accum::Replace,
+        w.transpose(),
+        w,
+        weight,
+        Par::Seq,
+    );
     for j in 0..p {
-        let w_j = w.col(j);
-        for i in j..p {
-            // Column iterators: no per-entry bounds checks (p² of these products).
-            let mut sum = 0.0;
-            for (a, b) in w.col(i).iter().zip(w_j.iter()) {
-                sum += a * b;
-            }
-            r_dot[(i, j)] = weight * sum;
-            r_dot[(j, i)] = weight * sum;
+        for i in j + 1..p {
+            r_dot[(j, i)] = r_dot[(i, j)];
         }
     }
 }
