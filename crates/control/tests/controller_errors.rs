@@ -273,9 +273,32 @@ fn initial_estimate_outside_the_admissible_set_is_rejected() {
                 &mut state,
             )
             .unwrap_err();
+        // Both make the certificate block K₀ indefinite, where the constraint
+        // h = 1/tr(K₀⁻¹) − μ is not even defined.
         assert!(
-            matches!(e, ControlError::Estimation(EstimationError::OutsideAdmissibleSet { h }) if h < 0.0),
+            matches!(
+                e,
+                ControlError::Estimation(EstimationError::BlockNotPositiveDefinite {
+                    block: 0,
+                    ..
+                })
+            ),
             "{e:?}"
         );
     }
+    // Inside the positive definite cone but below the margin: h < 0.
+    let tenth = &paper_phi() * faer::Scale(0.1);
+    let e = ctl
+        .initial_state(
+            theta0.as_ref(),
+            Col::zeros(3).as_ref(),
+            tenth.as_ref(),
+            Mat::identity(9, 9).as_ref(),
+            &mut state,
+        )
+        .unwrap_err();
+    assert!(
+        matches!(e, ControlError::Estimation(EstimationError::OutsideAdmissibleSet { h }) if h < 0.0),
+        "{e:?}"
+    );
 }

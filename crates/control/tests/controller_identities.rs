@@ -116,7 +116,10 @@ fn check_step<D: Dynamics, T: TaskMap, S: SubTask>(
         filter,
         tau_f.as_ref(),
     ) {
-        Err(ControlError::Estimation(EstimationError::OutsideAdmissibleSet { .. })) => {
+        Err(ControlError::Estimation(
+            EstimationError::OutsideAdmissibleSet { .. }
+            | EstimationError::BlockNotPositiveDefinite { .. },
+        )) => {
             return Err(TestCaseError::reject("estimate outside the admissible set"));
         }
         other => other.unwrap(),
