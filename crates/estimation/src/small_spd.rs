@@ -24,7 +24,8 @@ pub(crate) fn invert_in_place(
         for k in 0..j {
             pivot -= l[(j, k)] * l[(j, k)];
         }
-        if !(pivot > 0.0) {
+        // Also refuses a NaN pivot.
+        if pivot.is_nan() || pivot <= 0.0 {
             return Err(j);
         }
         let diagonal = pivot.sqrt();
