@@ -1,7 +1,11 @@
 //! Project tasks. `cargo xtask reproduce` reproduces the simulation of
 //! Tatlicioglu et al. (2009), section 7; `cargo xtask reproduce --help` says how.
+//! `cargo xtask demo` runs the 7-joint Panda end to end (`cargo xtask demo --help`).
 
 mod claims;
+mod demo;
+mod demo_options;
+mod demo_report;
 mod figures;
 mod options;
 mod plots;
@@ -33,9 +37,27 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
+        Some("demo") => match demo_options::parse(&args[1..]) {
+            Ok(Some(o)) => match demo::demo(&o) {
+                Ok(true) => ExitCode::SUCCESS,
+                Ok(false) => ExitCode::FAILURE,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::FAILURE
+                }
+            },
+            Ok(None) => {
+                println!("{}", demo_options::HELP);
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
         Some("-h" | "--help") | None => {
             println!(
-                "cargo xtask <task>\n\ntasks:\n  reproduce   the paper's simulation (see `cargo xtask reproduce --help`)"
+                "cargo xtask <task>\n\ntasks:\n  reproduce   the paper's simulation (see `cargo xtask reproduce --help`)\n  demo        the 7-joint Panda end to end (see `cargo xtask demo --help`)"
             );
             ExitCode::SUCCESS
         }
@@ -125,7 +147,7 @@ fn reproduce(o: &Options) -> Result<bool, String> {
 }
 
 /// Copies the PNG figures and report.md from `out` to `docs`.
-fn copy_docs(out: &std::path::Path, docs: &std::path::Path) -> Result<(), String> {
+pub(crate) fn copy_docs(out: &std::path::Path, docs: &std::path::Path) -> Result<(), String> {
     std::fs::create_dir_all(docs).map_err(|e| format!("{}: {e}", docs.display()))?;
     let entries = std::fs::read_dir(out).map_err(|e| format!("{}: {e}", out.display()))?;
     for entry in entries {

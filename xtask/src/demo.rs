@@ -1,0 +1,325 @@
+//! `cargo xtask demo`: the 7-joint Franka Panda (p = 77) tracking a circle
+//! with its tool from a wrong estimate, with the joint-limit sub-task and
+//! without it; CSV, figures and report.md (`demo_report`).
+
+use crate::demo_options::DemoOptions;
+use crate::demo_report;
+use selfmotion::sim::{
+    ChainScenario, ChainSetup, Dopri5Options, Recording, RobotSource, Table, simulate,
+};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Sample interval of the recordings (s).
+pub const SAMPLE_DT: f64 = 0.01;
+/// Relative tolerance of the integrator.
+pub const RTOL: f64 = 1e-9;
+/// Absolute tolerance of the integrator.
+pub const ATOL: f64 = 1e-11;
+/// `Γ(t0) = GAMMA0 · I₇₇` (why this value: report.md, "Setup").
+pub const GAMMA0: f64 = 0.02;
+/// Joint speed (rad/s) beyond which a run is stopped as diverged (the
+/// Panda's own limits are 2.2–2.6 rad/s).
+pub const SPEED_LIMIT: f64 = 20.0;
+/// Step budget of one run.
+pub const MAX_STEPS: usize = 400_000;
+
+/// The shipped URDF, read from the workspace (the facade is the only crate
+/// that embeds files).
+pub fn panda_urdf() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../robots/panda.urdf")
+}
+
+/// One closed-loop run of the demo.
+pub struct DemoRun {
+    /// File-name stem, `panda_ks2` or `panda_ks0`.
+    pub name: String,
+    /// The sub-task gain.
+    pub k_s: f64,
+    /// The scenario it ran.
+    pub scenario: ChainScenario,
+    /// The chain in the loop's coordinates.
+    pub setup: ChainSetup,
+    /// `scale · μ`: the admissible set's bound on `λ_min(M̂)` (kg·m²).
+    pub mhat_bound: f64,
+    /// The true φ (p).
+    pub phi: Vec<f64>,
+    /// Samples and how the run ended.
+    pub recording: Recording,
+    /// Wall-clock time of the integration.
+    pub elapsed: Duration,
+}
+
+impl DemoRun {
+    /// The recorded table.
+    pub fn table(&self) -> &Table {
+        &self.recording.table
+    }
+
+    /// Values of a column (empty if there is none).
+    pub fn col(&self, name: &str) -> Vec<f64> {
+        self.table().column(name).unwrap_or_default()
+    }
+
+    /// Columns `{name}1 … {name}k`, one vector per sample.
+    pub fn vectors(&self, name: &str, k: usize) -> Vec<Vec<f64>> {
+        let cols: Vec<Vec<f64>> = (1..=k).map(|i| self.col(&format!("{name}{i}"))).collect();
+        (0..self.table().rows().len())
+            .map(|s| {
+                cols.iter()
+                    .map(|c| c.get(s).copied().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Joints n.
+    pub fn dof(&self) -> usize {
+        self.setup.theta0.len()
+    }
+
+    /// `‖e‖` per sample (m).
+    pub fn tracking_error(&self) -> Vec<f64> {
+        self.vectors("e", 3).iter().map(|e| norm(e)).collect()
+    }
+
+    /// The smallest joint margin to a limit, `minᵢ min(θᵢ − θᵢᵐⁱⁿ, θᵢᵐᵃˣ − θᵢ)`,
+    /// per sample (rad), with the joint that attains it (from 0).
+    pub fn joint_margins(&self) -> Vec<(f64, usize)> {
+        let n = self.dof();
+        let limits = &self.setup.limits;
+        let mut out = faer::Col::<f64>::zeros(n);
+        self.vectors("theta", n)
+            .iter()
+            .map(|theta| {
+                let theta = faer::ColRef::from_slice(theta);
+                match limits.margins(theta, out.as_mut()) {
+                    Ok(()) => (0..n)
+                        .map(|i| (out[i], i))
+                        .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a }),
+                    Err(_) => (f64::NAN, 0),
+                }
+            })
+            .collect()
+    }
+
+    /// `‖φ̂ − φ‖ / ‖φ‖` per sample.
+    pub fn parameter_error(&self) -> Vec<f64> {
+        let p = self.phi.len();
+        let scale = norm(&self.phi);
+        self.vectors("phi_hat", p)
+            .iter()
+            .map(|h| {
+                let d: Vec<f64> = h.iter().zip(&self.phi).map(|(a, b)| a - b).collect();
+                norm(&d) / scale
+            })
+            .collect()
+    }
+
+    /// Whether every recorded value is finite.
+    pub fn all_finite(&self) -> bool {
+        self.table().rows().iter().flatten().all(|v| v.is_finite())
+    }
+
+    /// Last sample time.
+    pub fn t_end(&self) -> f64 {
+        self.col("t").last().copied().unwrap_or(0.0)
+    }
+}
+
+/// Euclidean norm.
+pub fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+fn max_abs(values: impl IntoIterator<Item = f64>) -> f64 {
+    values.into_iter().fold(0.0, |a, v| a.max(v.abs()))
+}
+
+/// Runs the Panda scenario with `k_s` over [0, `t1`].
+pub fn run(k_s: f64, t1: f64) -> Result<DemoRun, String> {
+    let name = format!("panda_ks{k_s}");
+    let scenario = ChainScenario::panda(RobotSource::File(panda_urdf()), k_s, GAMMA0)
+        .map_err(|e| format!("{name}: {e}"))?;
+    let setup = scenario.setup().map_err(|e| format!("{name}: {e}"))?;
+    let (closed_loop, y0) = scenario.build().map_err(|e| format!("{name}: {e}"))?;
+    let mut closed_loop = closed_loop.with_speed_limit(SPEED_LIMIT);
+    let model = &setup.dynamics;
+    let certificate = model
+        .inertia_certificate(scenario.length_scale)
+        .map_err(|e| e.to_string())?;
+    let mhat_bound = certificate.scale * scenario.margin;
+    let phi = closed_loop.true_parameters();
+    let phi: Vec<f64> = (0..phi.nrows()).map(|i| phi[i]).collect();
+    let options = Dopri5Options {
+        rtol: RTOL,
+        atol: ATOL,
+        max_steps: MAX_STEPS,
+        ..Default::default()
+    };
+    let start = Instant::now();
+    let recording = simulate(&mut closed_loop, &y0, 0.0, t1, SAMPLE_DT, options)
+        .map_err(|e| format!("{name}: {e}"))?;
+    Ok(DemoRun {
+        name,
+        k_s,
+        scenario,
+        setup,
+        mhat_bound,
+        phi,
+        recording,
+        elapsed: start.elapsed(),
+    })
+}
+
+/// One identity's largest residual over a run and its tolerance.
+#[derive(Debug, Clone, Copy)]
+pub struct Residual {
+    /// The largest residual.
+    pub value: f64,
+    /// Its tolerance.
+    pub bound: f64,
+}
+
+impl Residual {
+    /// Whether the residual is within its tolerance.
+    pub fn holds(&self) -> bool {
+        self.value <= self.bound
+    }
+}
+
+/// The closed-loop identities of ERRATA.md measured on a run.
+#[derive(Debug, Clone, Copy)]
+pub struct Identities {
+    /// (A3) `max ‖τ_f − Y_f φ‖` (N·m).
+    pub filter: Residual,
+    /// (45) `max ‖y − y(t0) e^{−σ2 t}‖` (m/s).
+    pub y: Residual,
+    /// (D5) `max |‖p‖ − ‖p(t0)‖ e^{−k_n t}|` (rad/s).
+    pub p: Residual,
+    /// (C3) `max |V1(a) − V1(t) − ½∫_a^t zᵀz|` over projection-free stretches.
+    pub v1: Residual,
+    /// Time covered by the projection-free stretches (s).
+    pub v1_time: f64,
+}
+
+impl Identities {
+    /// Whether every identity holds within its tolerance.
+    pub fn hold(&self) -> bool {
+        [self.filter, self.y, self.p, self.v1]
+            .iter()
+            .all(Residual::holds)
+    }
+}
+
+/// The per-sample residuals of (45), (D5) and (C3) on `run` (the last over
+/// projection-free stretches, `NaN` elsewhere) and the time those cover.
+pub fn residual_series(run: &DemoRun) -> ([Vec<f64>; 3], f64) {
+    let g = run.scenario.gains;
+    let t = run.col("t");
+    let y = run.vectors("y", 3);
+    let p = run.col("p_norm");
+    let (v1, izz, acted) = (run.col("v1"), run.col("int_zz"), run.col("int_projection"));
+    let mut y_res = Vec::with_capacity(t.len());
+    let mut p_res = Vec::with_capacity(t.len());
+    let mut v_res = Vec::with_capacity(t.len());
+    let mut covered = 0.0;
+    let mut start: Option<usize> = None;
+    for k in 0..t.len() {
+        let decay = (-g.sigma2 * (t[k] - t[0])).exp();
+        let d: Vec<f64> = y[k].iter().zip(&y[0]).map(|(a, b)| a - b * decay).collect();
+        y_res.push(norm(&d));
+        p_res.push(p[k] - p[0] * (-g.k_n * (t[k] - t[0])).exp());
+        // (C3) holds with equality where ∫c dt did not change: the projection
+        // never acted, between samples included.
+        let a = *start.get_or_insert(k);
+        if acted[k] != acted[a] {
+            start = Some(k);
+            v_res.push(f64::NAN);
+            continue;
+        }
+        v_res.push(v1[a] - v1[k] - 0.5 * (izz[k] - izz[a]));
+        if k > a {
+            covered += t[k] - t[k - 1];
+        }
+    }
+    ([y_res, p_res, v_res], covered)
+}
+
+/// Measures the identities on `run`. Tolerance rule (the root tests'
+/// `closed_loop_common`): a residual of a signal of scale `S` is accepted up to
+/// `accepted steps × (RTOL·S + ATOL)`, the sum of the local error bounds of
+/// the steps taken.
+pub fn identities(run: &DemoRun) -> Identities {
+    let steps = run.recording.stats.accepted_steps as f64;
+    let bound = |scale: f64| steps * (RTOL * scale + ATOL);
+    let n = run.dof();
+    let ([y_res, p_res, v_res], v1_time) = residual_series(run);
+    let z = max_abs(run.col("z_norm"));
+    let y0 = run.vectors("y", 3).first().map_or(0.0, |y| norm(y));
+    let p0 = run.col("p_norm").first().copied().unwrap_or(0.0);
+    let tau = max_abs(run.vectors("tau", n).into_iter().flatten());
+    let v1 = run.col("v1");
+    let izz = run.col("int_zz");
+    let v_scale = v1
+        .first()
+        .copied()
+        .unwrap_or(0.0)
+        .max(0.5 * izz.last().copied().unwrap_or(0.0));
+    let residual = |values: &[f64], scale: f64| Residual {
+        value: max_abs(values.iter().copied().filter(|v| !v.is_nan())),
+        bound: bound(scale),
+    };
+    Identities {
+        filter: residual(&run.col("filter_identity"), tau),
+        y: residual(&y_res, y0.max(z)),
+        p: residual(&p_res, p0.max(z)),
+        v1: residual(&v_res, v_scale),
+        v1_time,
+    }
+}
+
+/// `cargo xtask demo`: runs both configurations (one thread each), writes
+/// everything, and returns whether every run completed with finite values and
+/// every identity held.
+pub fn demo(o: &DemoOptions) -> Result<bool, String> {
+    let start = Instant::now();
+    std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
+    let (with, without) = std::thread::scope(|s| {
+        let with = s.spawn(|| run(2.0, o.t1));
+        let without = s.spawn(|| run(0.0, o.t1));
+        (with.join(), without.join())
+    });
+    let with = with.map_err(|_| "the k_s = 2 run panicked".to_string())??;
+    let without = without.map_err(|_| "the k_s = 0 run panicked".to_string())??;
+    for r in [&with, &without] {
+        let path = o.out.join(format!("{}.csv", r.name));
+        let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        r.table()
+            .write_csv(std::io::BufWriter::new(file))
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    let identities_hold = demo_report::write(&o.out, &with, &without, start.elapsed())?;
+    println!("wrote {}", o.out.join("report.md").display());
+    if let Some(docs) = &o.docs {
+        crate::copy_docs(&o.out, docs)?;
+        println!("refreshed the figures and report in {}", docs.display());
+    }
+    println!("done in {:.2} s", start.elapsed().as_secs_f64());
+    let mut ok = identities_hold;
+    if !identities_hold {
+        eprintln!("a closed-loop identity exceeded its tolerance: see report.md");
+    }
+    for r in [&with, &without] {
+        if let Some(e) = &r.recording.failure {
+            eprintln!("run {} stopped at t = {:.3} s: {e}", r.name, r.t_end());
+            ok = false;
+        }
+        if !r.all_finite() {
+            eprintln!("run {} recorded a non-finite value", r.name);
+            ok = false;
+        }
+    }
+    Ok(ok)
+}
