@@ -35,7 +35,13 @@ use selfmotion_model::check::{check_col, check_shape};
 
 /// Joint-limit sub-task of eq. (66): `β = Πᵢ (1 − θᵢ/θᵢᵐᵃˣ)(θᵢ/θᵢᵐⁱⁿ − 1)`,
 /// positive strictly inside all limits, zero on a limit; limits in rad. Or its
-/// normalized form for limits of any sign ([module docs](self)).
+/// normalized form for limits of any sign, [`JointLimits::normalized`].
+///
+/// Eq. (66) needs both limits of a joint to have the same sign (the paper
+/// takes them positive): each factor divides by `θᵢᵐⁱⁿθᵢᵐᵃˣ`, and limits on
+/// either side of zero would make it positive *outside* them. β > 0 does not
+/// prove the limits hold (ERRATA E7): two joints past a limit make it positive
+/// again; [`JointLimits::within`] and [`JointLimits::margins`] check every joint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JointLimits {
     min: Vec<f64>,
@@ -89,10 +95,13 @@ impl JointLimits {
         })
     }
 
-    /// The normalized joint-limit sub-task for limits of any sign (a departure
-    /// from eq. (66), see the [module docs](self)):
+    /// The normalized joint-limit sub-task for limits of any sign, a departure
+    /// from eq. (66) for real arms (the Panda's joint 1 spans ±2.9 rad):
     /// `β = Πᵢ (θᵢ − θᵢᵐⁱⁿ)(θᵢᵐᵃˣ − θᵢ) / ((θᵢᵐᵃˣ − θᵢᵐⁱⁿ)/2)²`, 1 with every
-    /// joint mid-range, positive strictly inside all limits.
+    /// joint mid-range, positive exactly inside all limits and zero on one.
+    /// Where (66) applies the two differ by the positive constant
+    /// `Πᵢ θᵢᵐⁱⁿθᵢᵐᵃˣ / ((θᵢᵐᵃˣ − θᵢᵐⁱⁿ)/2)²`: the same zero set, sign and
+    /// gradient direction, with `k_y` and `k_s` acting on a rescaled β.
     ///
     /// # Errors
     /// [`ModelError::Dimension`] if the lengths differ or are 0;
