@@ -237,18 +237,10 @@ pub fn write(
         s.tool,
         with.phi.len()
     );
+    md.push_str("- Joint-limit sub-task: eq. (66) needs both limits of a joint to share a sign, and the Panda's straddle zero, so the sub-task is `JointLimits::normalized`: every factor is (θ − θ_min)(θ_max − θ)/(w/2)² = 1 − (2(θ − θ_mid)/w)² (w the joint's range), a positive multiple of (66)'s where (66) applies, and β = 1 with every joint mid-range. Joint coordinates are the URDF's.\n");
     let _ = writeln!(
         md,
-        "- Joint coordinates: eq. (66) needs both limits of a joint to share a sign, and the Panda's straddle zero, so the loop runs on θ' = θ − o with o = θ_min − w(√2 − 1)/2 per joint (w the joint's range): then every factor of (66) is 1 − (2(θ − θ_mid)/w)², and β = 1 with every joint mid-range. o = {:?} rad. The `theta` columns of the CSVs are θ'; margins below are the same in either coordinate.",
-        with.setup
-            .offsets
-            .iter()
-            .map(|v| (v * 1e4).round() / 1e4)
-            .collect::<Vec<_>>()
-    );
-    let _ = writeln!(
-        md,
-        "- θ(t0) = {:?} rad (URDF coordinates), θ̇(t0) = {:?} rad/s (so p(t0) ≠ 0).",
+        "- θ(t0) = {:?} rad, θ̇(t0) = {:?} rad/s (so p(t0) ≠ 0).",
         s.theta0, s.dtheta0
     );
     let _ = writeln!(

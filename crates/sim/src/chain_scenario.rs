@@ -3,20 +3,14 @@
 //! joint-limit sub-task (66) keeps the joints off the URDF's limits, from a
 //! wrong parameter estimate, built into a ready closed loop.
 //!
-//! # Joint coordinates of the loop
-//! Eq. (66) needs both limits of a joint to have the same sign
-//! ([`JointLimits`]); most of the Panda's straddle zero (joint 1:
-//! `[−2.8973, 2.8973]` rad). The loop therefore runs on shifted coordinates
-//! `θ' = θ − o` ([`shift_to_positive_limits`]): joint `i`'s zero is moved to
-//! `o_i = θᵢᵐⁱⁿ − aᵢ` with `aᵢ = wᵢ (√2 − 1)/2` and `wᵢ = θᵢᵐᵃˣ − θᵢᵐⁱⁿ`, so
-//! the shifted limits are `[aᵢ, aᵢ + wᵢ]`, both positive, and
-//! `aᵢ (aᵢ + wᵢ) = wᵢ²/4`. Then each factor of (66) is
-//! `fᵢ = 1 − (2 (θᵢ − θᵢᵐⁱᵈ)/wᵢ)²`: 1 at mid-range, 0 on either limit, the
-//! same for every joint whatever its range, and `β = Πᵢ fᵢ ∈ (0, 1]` inside.
-//! The robot is the same (each joint's origin absorbs its rotation by `o_i`,
-//! the bodies and their frames are unchanged); only the numbers of θ move.
-//! [`ChainScenario::theta0`] is in the URDF's coordinates; the recorded
-//! `theta` columns are `θ'` (add [`ChainSetup::offsets`] to get the URDF's).
+//! # The joint-limit sub-task
+//! Eq. (66) needs both limits of a joint to have the same sign; most of the
+//! Panda's straddle zero (joint 1: `[−2.8973, 2.8973]` rad). The loop uses
+//! [`JointLimits::normalized`], whose factors are
+//! `fᵢ = (θᵢ − θᵢᵐⁱⁿ)(θᵢᵐᵃˣ − θᵢ)/(wᵢ/2)² = 1 − (2 (θᵢ − θᵢᵐⁱᵈ)/wᵢ)²`
+//! (`wᵢ = θᵢᵐᵃˣ − θᵢᵐⁱⁿ`): 1 at mid-range, 0 on either limit, the same for
+//! every joint whatever its range, and `β = Πᵢ fᵢ ∈ (0, 1]` inside. The joint
+//! coordinates are the URDF's throughout.
 //!
 //! # The admissible set on the Panda
 //! With the certificate's length scale `ℓ = 0.1 m` (the bodies are about
@@ -42,12 +36,12 @@ use selfmotion_estimation::Update;
 use selfmotion_kinematics::{ChainTaskMap, KinematicsError};
 use selfmotion_model::chain::SerialChain;
 use selfmotion_model::{ChainDynamics, Dynamics, Friction, ModelError};
-use std::f64::consts::{FRAC_PI_2, SQRT_2, TAU};
+use std::f64::consts::{FRAC_PI_2, TAU};
 use std::path::PathBuf;
 
 /// A closed loop built by [`ChainScenario::build`]: plant and controller model
 /// both the chain's [`ChainDynamics`] (viscous friction), the tool-position
-/// task (m = 3), joint limits (66) in shifted coordinates, a sum-of-sines curve.
+/// task (m = 3), joint limits (normalized eq. 66), a sum-of-sines curve.
 pub type ChainLoop =
     ClosedLoop<ChainDynamics, ChainDynamics, ChainTaskMap, JointLimits, SumOfSines>;
 
@@ -206,44 +200,6 @@ fn positive(what: &'static str, value: f64) -> Result<(), ChainScenarioError> {
     }
 }
 
-/// The same chain on shifted joint coordinates `θ' = θ − o` whose limits are
-/// all positive (module docs): joint `i`'s origin becomes
-/// `origin_i · motion_i(o_i)` and its limits `[aᵢ, aᵢ + wᵢ]`, with
-/// `o_i = θᵢᵐⁱⁿ − aᵢ`, `aᵢ = wᵢ(√2 − 1)/2`. Returns the chain and `o` (rad).
-///
-/// # Errors
-/// [`ChainScenarioError::MissingLimits`] for a joint without limits;
-/// [`ModelError::RevoluteOnly`] for a prismatic joint (its offset would be
-/// a length); errors of rebuilding the chain.
-pub fn shift_to_positive_limits(
-    chain: &SerialChain,
-) -> Result<(SerialChain, Vec<f64>), ChainScenarioError> {
-    let mut joints = chain.joints().to_vec();
-    let mut offsets = Vec::with_capacity(joints.len());
-    for (i, joint) in joints.iter_mut().enumerate() {
-        if joint.kind != selfmotion_model::chain::JointKind::Revolute {
-            return Err(ModelError::RevoluteOnly {
-                operation: "joint-limit coordinate shift",
-                joint: i + 1,
-            }
-            .into());
-        }
-        let [lo, hi] = joint
-            .limits
-            .ok_or(ChainScenarioError::MissingLimits { joint: i })?;
-        let width = hi - lo;
-        let a = 0.5 * width * (SQRT_2 - 1.0);
-        let offset = lo - a;
-        joint.origin *= joint.motion(offset);
-        joint.limits = Some([a, a + width]);
-        offsets.push(offset);
-    }
-    let shifted = SerialChain::new(joints, chain.bodies().to_vec(), *chain.gravity())?
-        .with_base(*chain.base())?
-        .with_tool(chain.tool_name(), *chain.tool())?;
-    Ok((shifted, offsets))
-}
-
 /// Every choice of a closed-loop run of a URDF chain; [`ChainScenario::build`]
 /// turns it into a [`ChainLoop`] and its initial state at t0 = 0.
 #[derive(Debug, Clone, PartialEq)]
@@ -280,13 +236,11 @@ pub struct ChainScenario {
 /// The chain a [`ChainScenario`] runs on, with what a report needs about it.
 #[derive(Debug, Clone)]
 pub struct ChainSetup {
-    /// The dynamics on shifted coordinates (true parameters: [`ChainDynamics::parameters`]).
+    /// The dynamics (true parameters: [`ChainDynamics::parameters`]).
     pub dynamics: ChainDynamics,
-    /// The joint offsets `o` (rad): URDF `θ = θ' + o`.
-    pub offsets: Vec<f64>,
-    /// The joint-limit sub-task in shifted coordinates.
+    /// The joint-limit sub-task ([`JointLimits::normalized`], module docs).
     pub limits: JointLimits,
-    /// θ(t0) in shifted coordinates (rad).
+    /// θ(t0) (rad).
     pub theta0: Vec<f64>,
 }
 
@@ -331,8 +285,7 @@ impl ChainScenario {
         })
     }
 
-    /// Loads the robot, shifts its joint coordinates (module docs) and checks
-    /// θ(t0) against its limits.
+    /// Loads the robot and checks θ(t0) against its limits.
     ///
     /// # Errors
     /// A bad URDF or tool name, a joint without limits, θ(t0) of the wrong
@@ -344,14 +297,14 @@ impl ChainScenario {
         };
         let n = chain.dof();
         selfmotion_model::check::check_shape("theta0", self.theta0.len(), 1, n, 1)?;
-        let (shifted, offsets) = shift_to_positive_limits(&chain)?;
-        let mut theta0 = Vec::with_capacity(n);
-        for (joint, (&value, [min, max])) in self
-            .theta0
-            .iter()
-            .zip(chain.limits().unwrap_or_default())
-            .enumerate()
-        {
+        let limits = (0..n)
+            .map(|joint| {
+                chain.joints()[joint]
+                    .limits
+                    .ok_or(ChainScenarioError::MissingLimits { joint })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        for (joint, (&value, &[min, max])) in self.theta0.iter().zip(&limits).enumerate() {
             // `!(a < b)` also rejects NaN.
             if !(min < value && value < max) {
                 return Err(ChainScenarioError::StartOutsideLimits {
@@ -361,23 +314,20 @@ impl ChainScenario {
                     max,
                 });
             }
-            theta0.push(value - offsets[joint]);
         }
-        let limits = shifted.limits().unwrap_or_default();
         let (min, max): (Vec<f64>, Vec<f64>) = limits.iter().map(|l| (l[0], l[1])).unzip();
-        let limits =
-            JointLimits::new(&min, &max).map_err(|e| ScenarioError::Loop(LoopError::Control(e)))?;
+        let limits = JointLimits::normalized(&min, &max)
+            .map_err(|e| ScenarioError::Loop(LoopError::Control(e)))?;
         Ok(ChainSetup {
-            dynamics: ChainDynamics::new(shifted, Friction::Viscous)?,
-            offsets,
+            dynamics: ChainDynamics::new(chain, Friction::Viscous)?,
             limits,
-            theta0,
+            theta0: self.theta0.clone(),
         })
     }
 
     /// Builds the closed loop and its initial state at t0 = 0: plant and
-    /// controller model the chain's [`ChainDynamics`] on shifted coordinates
-    /// ([`ChainScenario::setup`]) with its true parameters, the admissible set
+    /// controller model the chain's [`ChainDynamics`] ([`ChainScenario::setup`])
+    /// with its true parameters, the admissible set
     /// of its certificate at ℓ, the tool-position task and the curve from
     /// `x(θ(t0))`.
     ///
