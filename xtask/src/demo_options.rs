@@ -1,5 +1,6 @@
 //! Command-line options of `cargo xtask demo`.
 
+use crate::options::{Flag, number, output_flag};
 use std::path::PathBuf;
 
 /// Parsed options.
@@ -53,14 +54,15 @@ pub fn parse(args: &[String]) -> Result<Option<DemoOptions>, String> {
                 .cloned()
                 .ok_or_else(|| format!("{name} needs a value (see --help)"))
         };
+        match output_flag(a, &mut value, &mut o.out, &mut o.docs)? {
+            Flag::Help => return Ok(None),
+            Flag::Taken => continue,
+            Flag::Other => {}
+        }
         match a.as_str() {
-            "-h" | "--help" => return Ok(None),
-            "--out" => o.out = PathBuf::from(value("--out")?),
-            "--docs" => o.docs = Some(PathBuf::from(value("--docs")?)),
-            "--no-docs" => o.docs = None,
             "--t1" => {
                 let v = value("--t1")?;
-                o.t1 = v.parse().map_err(|_| format!("--t1: not a number: {v}"))?;
+                o.t1 = number("--t1", &v)?;
                 if !(o.t1.is_finite() && o.t1 > 0.0) {
                     return Err(format!("--t1 must be finite and > 0, got {v}"));
                 }

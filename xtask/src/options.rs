@@ -85,17 +85,16 @@ pub fn parse(args: &[String]) -> Result<Option<Options>, String> {
                 .cloned()
                 .ok_or_else(|| format!("{name} needs a value (see --help)"))
         };
+        match output_flag(a, &mut value, &mut o.out, &mut o.docs)? {
+            Flag::Help => return Ok(None),
+            Flag::Taken => continue,
+            Flag::Other => {}
+        }
         match a.as_str() {
-            "-h" | "--help" => return Ok(None),
-            "--out" => o.out = PathBuf::from(value("--out")?),
-            "--docs" => o.docs = Some(PathBuf::from(value("--docs")?)),
-            "--no-docs" => o.docs = None,
             "--initial-estimate" => o.estimate = parse_estimate(&value("--initial-estimate")?)?,
             "--rtol" => {
                 let v = value("--rtol")?;
-                o.rtol = v
-                    .parse()
-                    .map_err(|_| format!("--rtol: not a number: {v}"))?;
+                o.rtol = number("--rtol", &v)?;
                 if !(o.rtol.is_finite() && o.rtol > 0.0 && o.rtol < 1e-2) {
                     return Err(format!("--rtol must be in (0, 0.01), got {v}"));
                 }
@@ -111,6 +110,40 @@ pub fn parse(args: &[String]) -> Result<Option<Options>, String> {
         }
     }
     Ok(Some(o))
+}
+
+/// What [`output_flag`] made of a command-line word.
+pub enum Flag {
+    /// `-h` or `--help`.
+    Help,
+    /// One of the output flags, applied.
+    Taken,
+    /// Not one of them: the command's own flag, or unknown.
+    Other,
+}
+
+/// The flags `reproduce` and `demo` share: `-h`/`--help`, `--out DIR`,
+/// `--docs DIR` and `--no-docs`, applied to `out` and `docs`; `value` takes
+/// the next word as the flag's value.
+pub fn output_flag(
+    flag: &str,
+    value: &mut impl FnMut(&str) -> Result<String, String>,
+    out: &mut PathBuf,
+    docs: &mut Option<PathBuf>,
+) -> Result<Flag, String> {
+    match flag {
+        "-h" | "--help" => return Ok(Flag::Help),
+        "--out" => *out = PathBuf::from(value("--out")?),
+        "--docs" => *docs = Some(PathBuf::from(value("--docs")?)),
+        "--no-docs" => *docs = None,
+        _ => return Ok(Flag::Other),
+    }
+    Ok(Flag::Taken)
+}
+
+/// The number in the value `v` of flag `name`.
+pub fn number(name: &str, v: &str) -> Result<f64, String> {
+    v.parse().map_err(|_| format!("{name}: not a number: {v}"))
 }
 
 fn parse_estimate(s: &str) -> Result<Estimate, String> {
