@@ -1,52 +1,24 @@
-//! Spatial-chain dynamics on a fixed 7-joint arm: inverse dynamics, the full
+//! Spatial-chain dynamics of the shipped 7-joint Franka Panda
+//! (robots/panda.urdf, p = 77): inverse dynamics, the full
 //! regressor `Y`, `Y_M`, `Y_N`, `Y_Ṁ` and `M`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
-use selfmotion_model::chain::{Joint, RigidBody, SerialChain};
+use selfmotion_model::chain::SerialChain;
 use selfmotion_model::{ChainDynamics, Dynamics, Friction};
 use std::hint::black_box;
 
-/// A 7-joint arm with the joint layout of a KUKA LBR iiwa (offsets along z,
-/// axes z, y, z, −y, z, y, z) and full, non-diagonal body inertias (made up).
-fn seven_joint_arm() -> ChainDynamics {
-    let offsets = [0.1575, 0.2025, 0.2045, 0.2155, 0.1845, 0.2155, 0.081];
-    let axes = [
-        [0.0, 0.0, 1.0],
-        [0.0, 1.0, 0.0],
-        [0.0, 0.0, 1.0],
-        [0.0, -1.0, 0.0],
-        [0.0, 0.0, 1.0],
-        [0.0, 1.0, 0.0],
-        [0.0, 0.0, 1.0],
-    ];
-    let (mut joints, mut bodies) = (Vec::new(), Vec::new());
-    for i in 0..7 {
-        let x = i as f64;
-        let mut joint = Joint::revolute(
-            format!("j{i}"),
-            [0.0, 0.0, offsets[i]].into(),
-            axes[i].into(),
-        )
-        .unwrap();
-        joint.damping = 0.5;
-        joints.push(joint);
-        let k = (4.0 - 0.5 * x) / 4.0;
-        let inertia = [
-            [0.03, 0.001, 0.002],
-            [0.001, 0.025, -0.002],
-            [0.002, -0.002, 0.012],
-        ]
-        .map(|c| c.map(|v| v * k));
-        let com = [0.01 * x, -0.02, 0.05];
-        bodies.push(RigidBody::new(format!("b{i}"), 4.0 * k, com.into(), inertia.into()).unwrap());
-    }
-    let chain = SerialChain::new(joints, bodies, [0.0, 0.0, -9.81].into()).unwrap();
-    ChainDynamics::new(chain, Friction::Viscous).unwrap()
+/// The shipped Panda.
+fn panda() -> ChainDynamics {
+    ChainDynamics::new(
+        SerialChain::from_urdf_str(include_str!("../robots/panda.urdf"), "panda_tool").unwrap(),
+        Friction::Viscous,
+    )
+    .unwrap()
 }
 
 fn bench_chain(c: &mut Criterion) {
-    let model = seven_joint_arm();
+    let model = panda();
     let (n, p) = (model.dof(), model.num_parameters());
     let mut ws = model.workspace();
     let th = Col::<f64>::from_fn(n, |i| 0.3 + 0.4 * i as f64);

@@ -1,5 +1,5 @@
-//! Spatial chain kinematics for a 7-joint arm (the KUKA LBR iiwa 14's joint
-//! offsets along z with axes z, y, z, −y, z, y, z): `x`, `J`, `J̇` and the
+//! Spatial chain kinematics of the shipped 7-joint Franka Panda
+//! (robots/panda.urdf): `x`, `J`, `J̇` and the
 //! second rate of the tool-position task map (m = 3) one by one, and
 //! `Redundancy::update` on its 3×7 Jacobian.
 #![allow(non_snake_case, missing_docs)]
@@ -7,49 +7,16 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
 use selfmotion_kinematics::{ChainTaskMap, Redundancy, TaskMap};
-use selfmotion_model::chain::{Joint, RigidBody, SerialChain};
+use selfmotion_model::chain::SerialChain;
 use std::hint::black_box;
 
-fn seven_joint_arm() -> SerialChain {
-    let offsets = [0.1575, 0.2025, 0.2045, 0.2155, 0.1845, 0.2155, 0.081];
-    let axes = [
-        [0.0, 0.0, 1.0],
-        [0.0, 1.0, 0.0],
-        [0.0, 0.0, 1.0],
-        [0.0, -1.0, 0.0],
-        [0.0, 0.0, 1.0],
-        [0.0, 1.0, 0.0],
-        [0.0, 0.0, 1.0],
-    ];
-    let joints = (0..7)
-        .map(|i| {
-            Joint::revolute(
-                format!("joint{i}"),
-                [0.0, 0.0, offsets[i]].into(),
-                axes[i].into(),
-            )
-            .unwrap()
-        })
-        .collect();
-    let bodies = (0..7)
-        .map(|i| {
-            RigidBody::new(
-                format!("link{i}"),
-                1.0,
-                [0.0; 3].into(),
-                [[0.0; 3]; 3].into(),
-            )
-            .unwrap()
-        })
-        .collect();
-    SerialChain::new(joints, bodies, [0.0, 0.0, -9.81].into())
-        .unwrap()
-        .with_tool("flange", [0.0, 0.0, 0.045].into())
-        .unwrap()
+/// The shipped Panda.
+fn panda() -> SerialChain {
+    SerialChain::from_urdf_str(include_str!("../robots/panda.urdf"), "panda_tool").unwrap()
 }
 
 fn chain_kinematics(c: &mut Criterion) {
-    let map = ChainTaskMap::new(&seven_joint_arm()).unwrap();
+    let map = ChainTaskMap::new(&panda()).unwrap();
     let (n, m) = (map.dof(), map.task_dim());
     let mut ws = map.workspace();
     let theta = Col::from_fn(n, |i| 0.5 + 0.3 * i as f64);

@@ -1,15 +1,15 @@
-//! The shipped Franka Emika Panda (robots/panda.urdf, n = 7, p = 77): recursive
-//! Newton–Euler inverse dynamics, the full regressor `Y`, `M`, the tool
-//! position's `J` with `J̇`, `Redundancy::update` on the 3×7 Jacobian, and one
-//! full `Controller::step` (estimator with least squares and the projection,
-//! joint-limit sub-task, m = 3). Issue 6's target for the step: 15 µs.
+//! One full `Controller::step` on the shipped Franka Emika Panda
+//! (robots/panda.urdf, n = 7, p = 77, m = 3): estimator with least squares and
+//! the projection, normalized joint-limit sub-task. Issue 6's target: 15 µs.
+//! Its parts are in benches/chain.rs (dynamics and regressors) and
+//! benches/chain_kinematics.rs (task map and `Redundancy`).
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
 use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits, Reference};
 use selfmotion_estimation::AdmissibleSet;
-use selfmotion_kinematics::{ChainTaskMap, Redundancy, TaskMap};
+use selfmotion_kinematics::{ChainTaskMap, TaskMap};
 use selfmotion_model::chain::SerialChain;
 use selfmotion_model::{ChainDynamics, Dynamics, Friction};
 use std::hint::black_box;
@@ -24,71 +24,9 @@ fn panda(c: &mut Criterion) {
     let limits = chain.limits().unwrap();
     let theta = Col::<f64>::from_fn(n, |i| 0.5 * (limits[i][0] + limits[i][1]) + 0.1);
     let dtheta = Col::<f64>::from_fn(n, |i| 0.3 - 0.08 * i as f64);
-    let ddtheta = Col::<f64>::from_fn(n, |i| 1.0 - 0.25 * i as f64);
     let phi = model.parameters();
-    let mut ws = model.workspace();
-    let mut y = Mat::<f64>::zeros(n, p);
-    let mut mass = Mat::<f64>::zeros(n, n);
-    let mut tau = Col::<f64>::zeros(n);
-    let mut g = c.benchmark_group("panda n=7 p=77");
-    g.bench_function("inverse dynamics (RNEA)", |b| {
-        b.iter(|| {
-            model
-                .inverse_dynamics(
-                    &mut ws,
-                    black_box(theta.as_ref()),
-                    dtheta.as_ref(),
-                    ddtheta.as_ref(),
-                    phi.as_ref(),
-                    tau.as_mut(),
-                )
-                .unwrap()
-        })
-    });
-    g.bench_function("regressor Y", |b| {
-        b.iter(|| {
-            model
-                .regressor(
-                    &mut ws,
-                    black_box(theta.as_ref()),
-                    dtheta.as_ref(),
-                    ddtheta.as_ref(),
-                    y.as_mut(),
-                )
-                .unwrap()
-        })
-    });
-    g.bench_function("M", |b| {
-        b.iter(|| {
-            model
-                .inertia(
-                    &mut ws,
-                    black_box(theta.as_ref()),
-                    phi.as_ref(),
-                    mass.as_mut(),
-                )
-                .unwrap()
-        })
-    });
     let mut tws = task.workspace();
-    let (mut jac, mut jac_rate) = (Mat::<f64>::zeros(m, n), Mat::<f64>::zeros(m, n));
-    g.bench_function("J and J̇", |b| {
-        b.iter(|| {
-            task.jacobian(&mut tws, black_box(theta.as_ref()), jac.as_mut())
-                .unwrap();
-            task.jacobian_rate(&mut tws, theta.as_ref(), dtheta.as_ref(), jac_rate.as_mut())
-                .unwrap();
-        })
-    });
-    let mut redundancy = Redundancy::new(n, m).unwrap();
-    g.bench_function("Redundancy::update", |b| {
-        b.iter(|| {
-            redundancy
-                .update(black_box(jac.as_ref()), jac_rate.as_ref(), 1e-3)
-                .unwrap()
-        })
-    });
-
+    let mut g = c.benchmark_group("panda n=7 p=77");
     // The admissible set at a quarter of the true parameters' H(φ) = 1/Σtr(B_k⁻¹).
     let certificate = model.inertia_certificate(0.1).unwrap();
     let h_true = AdmissibleSet::new(certificate.clone(), 1e-12, 1e-12)
