@@ -8,7 +8,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
 use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits, Reference};
-use selfmotion_estimation::AdmissibleSet;
+use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings};
 use selfmotion_kinematics::{ChainTaskMap, TaskMap};
 use selfmotion_model::chain::SerialChain;
 use selfmotion_model::{ChainDynamics, Dynamics, Friction};
@@ -34,7 +34,8 @@ fn panda(c: &mut Criterion) {
         .evaluate(phi.as_ref())
         .unwrap()
         + 1e-12;
-    let set = AdmissibleSet::new(certificate, 0.25 * h_true, 0.25 * h_true).unwrap();
+    let set = AdmissibleSet::new(certificate.clone(), 0.25 * h_true, 0.25 * h_true).unwrap();
+    let estimator_set = AdmissibleSet::new(certificate, 0.25 * h_true, 0.25 * h_true).unwrap();
     let sub_task = JointLimits::normalized(
         &limits.iter().map(|l| l[0]).collect::<Vec<_>>(),
         &limits.iter().map(|l| l[1]).collect::<Vec<_>>(),
@@ -79,6 +80,23 @@ fn panda(c: &mut Criterion) {
                 &mut dstate,
             )
             .unwrap()
+        })
+    });
+    // Its largest part: the estimator's evaluation at the same state.
+    let estimator_model = ctl.model().clone();
+    let mut estimator = Estimator::new(n, p, EstimatorSettings::default(), estimator_set).unwrap();
+    let mut mws = estimator_model.workspace();
+    g.bench_function("part: Estimator::evaluate", |b| {
+        b.iter(|| {
+            estimator
+                .evaluate(
+                    &estimator_model,
+                    &mut mws,
+                    black_box(theta.as_ref()),
+                    dtheta.as_ref(),
+                    &state,
+                )
+                .unwrap()
         })
     });
     g.finish();
