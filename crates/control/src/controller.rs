@@ -299,6 +299,40 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         state: &[f64],
         dstate: &mut [f64],
     ) -> Result<(), ControlError> {
+        self.step_inner(theta, dtheta, reference, state, dstate, None)
+    }
+
+    /// [`Controller::step`] for a loop in which the torque applied to the
+    /// robot is not the one this step computes: held over a sampling period by
+    /// a zero-order hold, or saturated by the drives. The filtered torque (32)
+    /// must filter what the robot received, `τ̇_f = −α τ_f + α τ_applied`, or
+    /// (A3) `τ_f = Y_f φ` fails by the difference; everything else is as in
+    /// `step`, and [`Controller::torque`] is still the law's own τ (26).
+    ///
+    /// # Errors
+    /// As [`Controller::step`]; `applied` without `n` finite entries.
+    pub fn step_with_applied_torque(
+        &mut self,
+        theta: ColRef<'_, f64>,
+        dtheta: ColRef<'_, f64>,
+        reference: Reference<'_>,
+        state: &[f64],
+        dstate: &mut [f64],
+        applied: ColRef<'_, f64>,
+    ) -> Result<(), ControlError> {
+        check_col("applied torque", applied, self.dof())?;
+        self.step_inner(theta, dtheta, reference, state, dstate, Some(applied))
+    }
+
+    fn step_inner(
+        &mut self,
+        theta: ColRef<'_, f64>,
+        dtheta: ColRef<'_, f64>,
+        reference: Reference<'_>,
+        state: &[f64],
+        dstate: &mut [f64],
+        applied: Option<ColRef<'_, f64>>,
+    ) -> Result<(), ControlError> {
         let (n, m) = (self.dof(), self.task_dim());
         check_col("theta", theta, n)?;
         check_col("dtheta", dtheta, n)?;
@@ -456,8 +490,8 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         b.eigen.compute(est.estimated_inertia())?;
         d.mhat_min_eig = b.eigen.values()[0];
 
-        self.estimator
-            .write_derivative(b.tau.as_ref(), state, dstate)?;
+        let filtered = applied.unwrap_or(b.tau.as_ref());
+        self.estimator.write_derivative(filtered, state, dstate)?;
         Ok(())
     }
 
