@@ -7,7 +7,7 @@ use faer::linalg::cholesky::llt;
 use faer::{Col, ColRef, Mat, Par};
 use selfmotion_control::{ControlError, Controller, Reference, SubTask};
 use selfmotion_kinematics::TaskMap;
-use selfmotion_model::check::{check_col, check_mat};
+use selfmotion_model::check::{check_col, check_mat, check_shape};
 use selfmotion_model::{Dynamics, ModelError};
 use std::ops::Range;
 use thiserror::Error;
@@ -107,6 +107,20 @@ pub struct ClosedLoop<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Traje
     dx_d: Vec<f64>,
     ddx_d: Vec<f64>,
     llt_buf: MemBuffer,
+    hold: Hold,
+}
+
+/// The zero-order hold of a sampled-data loop ([`ClosedLoop::hold`]): the
+/// measurement `(θ_k, θ̇_k)` the controller sees and the torque `τ_k` the plant
+/// receives over one period.
+#[derive(Debug, Clone)]
+struct Hold {
+    active: bool,
+    theta: Col<f64>,
+    dtheta: Col<f64>,
+    tau: Col<f64>,
+    /// Scratch for the derivative computed at the start of a period.
+    scratch: Vec<f64>,
 }
 
 impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop<P, D, T, S, R> {
@@ -163,6 +177,13 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
             dx_d: vec![0.0; m],
             ddx_d: vec![0.0; m],
             llt_buf: MemBuffer::new(llt_req),
+            hold: Hold {
+                active: false,
+                theta: Col::zeros(n),
+                dtheta: Col::zeros(n),
+                tau: Col::zeros(n),
+                scratch: vec![0.0; layout.dim()],
+            },
         })
     }
 
@@ -175,6 +196,45 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
     pub fn with_speed_limit(mut self, limit: f64) -> Self {
         self.speed_limit = if limit > 0.0 { limit } else { f64::INFINITY };
         self
+    }
+
+    /// Starts a sampling period at `(t, y)` (a sampled-data loop, as on a real
+    /// robot at a fixed rate): the measurement `(θ_k, θ̇_k)` is taken from `y`
+    /// and held, the controller computes `τ_k` from it and its state in `y`,
+    /// and until the next `hold` (or [`ClosedLoop::release`]) the right-hand
+    /// side feeds the plant the held `τ_k` (zero-order hold) while the
+    /// controller's own states evolve by its ODE at the held measurement and the
+    /// reference at the current time: the same [`Controller::step`] advanced
+    /// over one period. [`crate::simulate_sampled`] drives it.
+    ///
+    /// The filtered torque (32) filters the held `τ_k`, the torque the plant
+    /// receives ([`Controller::step_with_applied_torque`]). A departure from
+    /// the paper, which is continuous-time: over a period the controller does
+    /// not see the motion, so the loop matches the continuous one only as the
+    /// period goes to zero, and (A3) holds only to O(period).
+    ///
+    /// # Errors
+    /// Wrong `y` length, non-finite state, the controller's errors.
+    pub fn hold(&mut self, t: f64, y: &[f64]) -> Result<(), LoopError> {
+        let l = self.layout;
+        check_shape("loop state", y.len(), 1, l.dim(), 1)?;
+        self.hold.active = false;
+        let mut scratch = std::mem::take(&mut self.hold.scratch);
+        let evaluated = self.rhs(t, y, &mut scratch);
+        self.hold.scratch = scratch;
+        evaluated?;
+        for i in 0..l.n {
+            self.hold.theta[i] = y[i];
+            self.hold.dtheta[i] = y[l.n + i];
+            self.hold.tau[i] = self.controller.torque()[i];
+        }
+        self.hold.active = true;
+        Ok(())
+    }
+
+    /// Ends sampled-data operation: the right-hand side is the continuous loop again.
+    pub fn release(&mut self) {
+        self.hold.active = false;
     }
 
     /// The state layout.
@@ -268,8 +328,21 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> OdeSystem
         };
         let (head, tail) = dy.split_at_mut(l.controller().start);
         let (dcontroller, dint) = tail.split_at_mut(l.controller);
-        self.controller
-            .step(theta, dtheta, reference, &y[l.controller()], dcontroller)?;
+        if self.hold.active {
+            // Sampled data: the controller sees the held measurement, and its
+            // filtered torque filters the held torque the plant receives.
+            self.controller.step_with_applied_torque(
+                self.hold.theta.as_ref(),
+                self.hold.dtheta.as_ref(),
+                reference,
+                &y[l.controller()],
+                dcontroller,
+                self.hold.tau.as_ref(),
+            )?;
+        } else {
+            self.controller
+                .step(theta, dtheta, reference, &y[l.controller()], dcontroller)?;
+        }
 
         // Plant, eq. (1) with the true φ: M θ̈ = τ − N.
         self.plant.inertia(
@@ -285,7 +358,11 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> OdeSystem
             self.phi.as_ref(),
             self.bias.as_mut(),
         )?;
-        let tau = self.controller.torque();
+        let tau = if self.hold.active {
+            self.hold.tau.as_ref()
+        } else {
+            self.controller.torque()
+        };
         for i in 0..l.n {
             self.accel[i] = tau[i] - self.bias[i];
         }

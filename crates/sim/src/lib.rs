@@ -75,6 +75,6 @@ pub use ode::{
     StepController,
 };
 pub use record::{Table, column_names};
-pub use run::{Recording, simulate};
+pub use run::{Recording, simulate, simulate_sampled};
 pub use scenario::{PlanarLoop, PlanarScenario};
 pub use trajectory::{CubicSpline, PaperTrajectory, SineTerm, SplineEnds, SumOfSines, Trajectory};

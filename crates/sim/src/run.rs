@@ -76,12 +76,37 @@ where
         ) => return Err(e),
         Err(e) => Some(e),
     };
+    let (table, failure) = tabulate(closed_loop, &samples, failure, |_, _, _| Ok(()));
+    Ok(Recording {
+        table,
+        failure,
+        stats: solver.stats(),
+    })
+}
+
+/// The recording rows of `samples` ([`ClosedLoop::sample_row`], after
+/// `prepare` at each); a row that cannot be evaluated ends the table and
+/// becomes the failure, unless one is already there.
+fn tabulate<P, D, T, S, R>(
+    closed_loop: &mut ClosedLoop<P, D, T, S, R>,
+    samples: &[(f64, Vec<f64>)],
+    mut failure: Option<SimError<LoopError>>,
+    mut prepare: impl FnMut(&mut ClosedLoop<P, D, T, S, R>, f64, &[f64]) -> Result<(), LoopError>,
+) -> (Table, Option<SimError<LoopError>>)
+where
+    P: Dynamics,
+    D: Dynamics,
+    T: TaskMap,
+    S: SubTask,
+    R: Trajectory,
+{
     let c = closed_loop.controller();
     let mut table = Table::new(column_names(c.dof(), c.task_dim(), c.num_parameters()));
     let mut scratch = vec![0.0; closed_loop.dim()];
-    let mut failure = failure;
-    for (t, y) in &samples {
-        match closed_loop.sample_row(*t, y, &mut scratch) {
+    for (t, y) in samples {
+        let row =
+            prepare(closed_loop, *t, y).and_then(|()| closed_loop.sample_row(*t, y, &mut scratch));
+        match row {
             Ok(row) => {
                 table.push(row);
             }
@@ -91,9 +116,94 @@ where
             }
         }
     }
+    (table, failure)
+}
+
+/// Runs `closed_loop` as a sampled-data loop from `y0` at `t0` to `t1` (s):
+/// the controller runs every `period` seconds (s, > 0; the last period may be
+/// shorter), its torque held over the period (zero-order hold) while the plant
+/// moves, and its own states advanced over the period by its ODE at the held
+/// measurement ([`ClosedLoop::hold`]). Each period is integrated by
+/// Dormand–Prince 5(4) (`options`), restarted at every sampling instant, where
+/// the held torque jumps. One row is recorded per sampling instant, with the
+/// diagnostics the controller computed there; the loop is released at the end.
+///
+/// # Errors
+/// As [`simulate`]; a `period` that is not finite and `> 0` is
+/// [`SimError::InvalidSampleInterval`].
+pub fn simulate_sampled<P, D, T, S, R>(
+    closed_loop: &mut ClosedLoop<P, D, T, S, R>,
+    y0: &[f64],
+    t0: f64,
+    t1: f64,
+    period: f64,
+    options: Dopri5Options,
+) -> Result<Recording, SimError<LoopError>>
+where
+    P: Dynamics,
+    D: Dynamics,
+    T: TaskMap,
+    S: SubTask,
+    R: Trajectory,
+{
+    if !(period.is_finite() && period > 0.0) {
+        return Err(SimError::InvalidSampleInterval {
+            dt: period,
+            why: "the sampling period must be finite and > 0",
+        });
+    }
+    if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
+        return Err(SimError::InvalidTimeSpan { t0, t1 });
+    }
+    let dim = closed_loop.dim();
+    if y0.len() != dim {
+        return Err(SimError::Dimension {
+            what: "y0",
+            expected: dim,
+            got: y0.len(),
+        });
+    }
+    let mut solver = Dopri5::new(dim, options).map_err(SimError::widen)?;
+    let mut stats = Stats::default();
+    let mut samples = vec![(t0, y0.to_vec())];
+    let mut y = y0.to_vec();
+    let mut failure = None;
+    let mut k: u64 = 0;
+    loop {
+        let start = t0 + k as f64 * period;
+        if t1 - start <= 1e-12 * period {
+            break;
+        }
+        let end = (t0 + (k + 1) as f64 * period).min(t1);
+        if let Err(source) = closed_loop.hold(start, &y) {
+            failure = Some(SimError::System { t: start, source });
+            break;
+        }
+        let mut last = None;
+        let outcome = solver.integrate(closed_loop, start, &y, end, Output::Steps, |t, state| {
+            last = Some((t, state.to_vec()));
+            Ok(Control::Continue)
+        });
+        let run = solver.stats();
+        stats.accepted_steps += run.accepted_steps;
+        stats.rejected_steps += run.rejected_steps;
+        stats.rhs_evaluations += run.rhs_evaluations;
+        if let Err(e) = outcome {
+            failure = Some(e);
+            break;
+        }
+        let Some((_, state)) = last else { break };
+        y = state;
+        samples.push((end, y.clone()));
+        k += 1;
+    }
+    // Each recorded row re-evaluates the controller at its sampling instant,
+    // where the held measurement is the state itself.
+    let (table, failure) = tabulate(closed_loop, &samples, failure, |cl, t, y| cl.hold(t, y));
+    closed_loop.release();
     Ok(Recording {
         table,
         failure,
-        stats: solver.stats(),
+        stats,
     })
 }

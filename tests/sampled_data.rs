@@ -1,0 +1,114 @@
+//! The sampled-data loop ([`simulate_sampled`]): the controller runs at a
+//! fixed period with its torque held (zero-order hold) and its own states
+//! advanced over each period by the same `Controller::step`. As the period
+//! shrinks it converges to the continuous loop at first order, and the filter
+//! identity (A3), exact in continuous time, holds to O(period).
+//!
+//! The joint paths are compared until the projection first acts in the
+//! continuous run (t ≈ 0.45 s from 0.9 φ): from there the least-squares
+//! dynamics (rates up to ‖Γ‖‖W‖² ~ 1e6 /s) on the boundary layer amplify the
+//! O(period) shift of when the sampled loop enters it, and the paths agree only
+//! to a few 1e-2 rad at periods of 0.25–2 ms (measured), without a clean order.
+
+// Only the options and column readers of the shared module are used here.
+#[allow(dead_code)]
+mod closed_loop_common;
+
+use closed_loop_common as common;
+use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop};
+use selfmotion::sim::{Recording, simulate, simulate_sampled};
+
+const T1: f64 = 1.0;
+/// The comparison instants (s): every 0.1 s.
+const EVERY: f64 = 0.1;
+
+fn options() -> PaperOptions {
+    PaperOptions {
+        initial_estimate: InitialEstimate::Fraction(0.9),
+        ..PaperOptions::default()
+    }
+}
+
+/// θ at the multiples of [`EVERY`] in `recording` (rows at those times).
+fn theta_at_checkpoints(recording: &Recording) -> Vec<(f64, Vec<f64>)> {
+    let t = common::column(&recording.table, "t");
+    let theta = common::vectors(&recording.table, "theta", 3);
+    t.iter()
+        .zip(theta)
+        .filter(|(t, _)| {
+            let k = (*t / EVERY).round();
+            k >= 1.0 && (*t - k * EVERY).abs() < 1e-9
+        })
+        .map(|(t, th)| (*t, th))
+        .collect()
+}
+
+fn distance(a: &[(f64, Vec<f64>)], b: &[(f64, Vec<f64>)]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|((ta, xa), (tb, xb))| {
+            assert!((ta - tb).abs() < 1e-9);
+            xa.iter()
+                .zip(xb)
+                .map(|(u, v)| (u - v).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn sampled_loop_converges_to_the_continuous_loop_at_first_order() {
+    let (mut continuous, y0) = paper_loop(&options()).unwrap();
+    let reference = simulate(&mut continuous, &y0, 0.0, T1, EVERY, common::options()).unwrap();
+    assert!(reference.completed(), "{:?}", reference.failure);
+    // The checkpoints before the projection first acts (∫c dt still 0).
+    let t = common::column(&reference.table, "t");
+    let acted = common::column(&reference.table, "int_projection");
+    let window = t
+        .iter()
+        .zip(&acted)
+        .find(|(_, a)| **a > 0.0)
+        .map_or(T1, |(t, _)| *t - 0.5 * EVERY);
+    assert!(window > 0.3, "the projection acts from t = {window} s");
+    let within = |rows: Vec<(f64, Vec<f64>)>| -> Vec<(f64, Vec<f64>)> {
+        rows.into_iter().filter(|(t, _)| *t < window).collect()
+    };
+    let reference = within(theta_at_checkpoints(&reference));
+    let mut errors = Vec::new();
+    let mut filter = Vec::new();
+    for period in [2e-3, 1e-3, 5e-4] {
+        let (mut sampled, y0) = paper_loop(&options()).unwrap();
+        let run = simulate_sampled(&mut sampled, &y0, 0.0, T1, period, common::options()).unwrap();
+        assert!(run.completed(), "period {period}: {:?}", run.failure);
+        let rows = common::column(&run.table, "t").len();
+        assert_eq!(rows, (T1 / period).round() as usize + 1);
+        let error = distance(&within(theta_at_checkpoints(&run)), &reference);
+        let a3 = common::column(&run.table, "filter_identity")
+            .into_iter()
+            .fold(0.0, f64::max);
+        eprintln!(
+            "period {period:e} s: max over t < {window:.2} s of |θ − θ_continuous| = {error:.3e} rad; max over [0, {T1}] s of |τ_f − Y_f φ| = {a3:.3e}"
+        );
+        errors.push(error);
+        filter.push(a3);
+    }
+    // Halving the period halves both (first order), within ±25 %.
+    for pair in [errors.as_slice(), filter.as_slice()] {
+        for w in pair.windows(2) {
+            let ratio = w[0] / w[1];
+            assert!((1.5..=2.5).contains(&ratio), "ratio {ratio} in {pair:?}");
+        }
+    }
+}
+
+#[test]
+fn bad_periods_are_errors() {
+    let (mut sampled, y0) = paper_loop(&options()).unwrap();
+    for period in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        assert!(simulate_sampled(&mut sampled, &y0, 0.0, 1.0, period, common::options()).is_err());
+    }
+    assert!(simulate_sampled(&mut sampled, &y0[1..], 0.0, 1.0, 1e-3, common::options()).is_err());
+    assert!(simulate_sampled(&mut sampled, &y0, 1.0, 1.0, 1e-3, common::options()).is_err());
+}
