@@ -133,6 +133,8 @@ pub struct Controller<D: Dynamics, T: TaskMap, S: SubTask> {
     signals: SubTaskSignals,
     buffers: StepBuffers,
     diagnostics: Diagnostics,
+    /// Per-joint torque limits (N·m), if the drives saturate.
+    torque_limits: Option<Vec<f64>>,
 }
 
 impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
@@ -203,6 +205,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             signals: SubTaskSignals::new(n),
             buffers,
             diagnostics: Diagnostics::new(n, m),
+            torque_limits: None,
         })
     }
 
@@ -486,6 +489,12 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             });
         }
 
+        if let Some(limits) = &self.torque_limits {
+            for i in 0..n {
+                b.tau[i] = b.tau[i].clamp(-limits[i], limits[i]);
+            }
+        }
+
         // Smallest eigenvalue of M̂ (diagnostic).
         b.eigen.compute(est.estimated_inertia())?;
         d.mhat_min_eig = b.eigen.values()[0];
@@ -495,7 +504,43 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         Ok(())
     }
 
-    /// The torque `τ` (n, N·m) of the last successful [`Controller::step`], eq. (26).
+    /// The same controller with drives that saturate at `±limits` (N·m, n
+    /// values, each finite and > 0): [`Controller::torque`] is then the law's
+    /// τ (26) clamped to the limits, and the filtered torque (32) filters the
+    /// clamped torque, the one the robot receives, so that (A3) still holds. A
+    /// departure from the paper, whose analysis assumes unbounded torque.
+    ///
+    /// # Errors
+    /// [`ControlError::Argument`] for a wrong length or non-finite limit;
+    /// [`ControlError::InvalidGain`] for a limit that is not > 0.
+    pub fn with_torque_limits(mut self, limits: &[f64]) -> Result<Self, ControlError> {
+        self.set_torque_limits(Some(limits))?;
+        Ok(self)
+    }
+
+    /// Sets (`Some`) or removes (`None`) the torque limits of
+    /// [`Controller::with_torque_limits`]; allocates.
+    ///
+    /// # Errors
+    /// As [`Controller::with_torque_limits`]; the limits are then unchanged.
+    pub fn set_torque_limits(&mut self, limits: Option<&[f64]>) -> Result<(), ControlError> {
+        if let Some(limits) = limits {
+            check_col("torque limits", ColRef::from_slice(limits), self.dof())?;
+            if let Some(&value) = limits.iter().find(|&&l| l <= 0.0) {
+                return Err(ControlError::InvalidGain {
+                    name: "torque limit",
+                    value,
+                    rule: "> 0",
+                });
+            }
+        }
+        self.torque_limits = limits.map(<[f64]>::to_vec);
+        Ok(())
+    }
+
+    /// The torque `τ` (n, N·m) of the last successful [`Controller::step`],
+    /// eq. (26), clamped to the torque limits if there are any
+    /// ([`Controller::with_torque_limits`]).
     pub fn torque(&self) -> ColRef<'_, f64> {
         self.buffers.tau.as_ref()
     }

@@ -237,6 +237,18 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
         self.hold.active = false;
     }
 
+    /// The same loop with drives that saturate at `±limits` (N·m, n values):
+    /// the plant receives the controller's torque clamped to them, and the
+    /// controller's filtered torque filters the clamped torque
+    /// ([`Controller::with_torque_limits`]).
+    ///
+    /// # Errors
+    /// A wrong length, a non-finite limit or one that is not > 0.
+    pub fn with_torque_limits(mut self, limits: &[f64]) -> Result<Self, LoopError> {
+        self.controller.set_torque_limits(Some(limits))?;
+        Ok(self)
+    }
+
     /// The state layout.
     pub fn layout(&self) -> LoopLayout {
         self.layout
