@@ -1,6 +1,6 @@
 //! Command-line options of `cargo xtask demo`.
 
-use crate::options::{Flag, number, output_flag};
+use crate::options::{number, walk};
 use std::path::PathBuf;
 
 /// Parsed options.
@@ -47,19 +47,9 @@ pub fn parse(args: &[String]) -> Result<Option<DemoOptions>, String> {
         docs: Some(PathBuf::from("docs/demo")),
         t1: DEFAULT_T1,
     };
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = |name: &str| {
-            it.next()
-                .cloned()
-                .ok_or_else(|| format!("{name} needs a value (see --help)"))
-        };
-        match output_flag(a, &mut value, &mut o.out, &mut o.docs)? {
-            Flag::Help => return Ok(None),
-            Flag::Taken => continue,
-            Flag::Other => {}
-        }
-        match a.as_str() {
+    let (mut out, mut docs) = (o.out.clone(), o.docs.clone());
+    let help = !walk(args, &mut out, &mut docs, |a, value| {
+        match a {
             "--t1" => {
                 let v = value("--t1")?;
                 o.t1 = number("--t1", &v)?;
@@ -67,10 +57,12 @@ pub fn parse(args: &[String]) -> Result<Option<DemoOptions>, String> {
                     return Err(format!("--t1 must be finite and > 0, got {v}"));
                 }
             }
-            other => return Err(format!("unknown option {other} (see --help)")),
+            _ => return Ok(false),
         }
-    }
-    Ok(Some(o))
+        Ok(true)
+    })?;
+    (o.out, o.docs) = (out, docs);
+    Ok((!help).then_some(o))
 }
 
 #[cfg(test)]

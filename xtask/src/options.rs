@@ -78,19 +78,9 @@ pub fn parse(args: &[String]) -> Result<Option<Options>, String> {
         only: Only::Both,
         docs: Some(PathBuf::from("docs/reproduction")),
     };
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = |name: &str| {
-            it.next()
-                .cloned()
-                .ok_or_else(|| format!("{name} needs a value (see --help)"))
-        };
-        match output_flag(a, &mut value, &mut o.out, &mut o.docs)? {
-            Flag::Help => return Ok(None),
-            Flag::Taken => continue,
-            Flag::Other => {}
-        }
-        match a.as_str() {
+    let (mut out, mut docs) = (o.out.clone(), o.docs.clone());
+    let help = !walk(args, &mut out, &mut docs, |a, value| {
+        match a {
             "--initial-estimate" => o.estimate = parse_estimate(&value("--initial-estimate")?)?,
             "--rtol" => {
                 let v = value("--rtol")?;
@@ -106,10 +96,44 @@ pub fn parse(args: &[String]) -> Result<Option<Options>, String> {
                     other => return Err(format!("--only takes paper or extended, got {other}")),
                 }
             }
-            other => return Err(format!("unknown option {other} (see --help)")),
+            _ => return Ok(false),
+        }
+        Ok(true)
+    })?;
+    (o.out, o.docs) = (out, docs);
+    Ok((!help).then_some(o))
+}
+
+/// The next command-line word, as a flag's value (`name` names the flag in the error).
+pub type Value<'a> = dyn FnMut(&str) -> Result<String, String> + 'a;
+
+/// Walks `args`: the shared flags ([`output_flag`]) set `out` and `docs`,
+/// every other flag goes to `own(flag, value)`, which returns `Ok(false)` for
+/// a flag it does not know. Returns `Ok(false)` for `--help`.
+pub fn walk(
+    args: &[String],
+    out: &mut PathBuf,
+    docs: &mut Option<PathBuf>,
+    mut own: impl FnMut(&str, &mut Value<'_>) -> Result<bool, String>,
+) -> Result<bool, String> {
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = |name: &str| {
+            it.next()
+                .cloned()
+                .ok_or_else(|| format!("{name} needs a value (see --help)"))
+        };
+        match output_flag(a, &mut value, out, docs)? {
+            Flag::Help => return Ok(false),
+            Flag::Taken => {}
+            Flag::Other => {
+                if !own(a, &mut value)? {
+                    return Err(format!("unknown option {a} (see --help)"));
+                }
+            }
         }
     }
-    Ok(Some(o))
+    Ok(true)
 }
 
 /// What [`output_flag`] made of a command-line word.
