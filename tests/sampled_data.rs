@@ -16,7 +16,7 @@ mod closed_loop_common;
 
 use closed_loop_common as common;
 use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop};
-use selfmotion::sim::{Recording, simulate, simulate_sampled};
+use selfmotion::sim::{MeasurementNoise, Recording, simulate, simulate_sampled};
 
 const T1: f64 = 1.0;
 /// The comparison instants (s): every 0.1 s.
@@ -111,4 +111,76 @@ fn bad_periods_are_errors() {
     }
     assert!(simulate_sampled(&mut sampled, &y0[1..], 0.0, 1.0, 1e-3, common::options()).is_err());
     assert!(simulate_sampled(&mut sampled, &y0, 1.0, 1.0, 1e-3, common::options()).is_err());
+}
+
+/// Measurement noise on the samples: zero noise is no noise, bit for bit; a
+/// seed reproduces a run exactly and another seed gives another run; the loop
+/// still tracks at 1 kHz with encoder-grade noise, and (A3), which the noise
+/// breaks through the regressor filter, grows with it.
+#[test]
+fn measurement_noise_is_reproducible_and_felt() {
+    let run = |noise: Option<MeasurementNoise>| {
+        let (sampled, y0) = paper_loop(&options()).unwrap();
+        let mut sampled = match noise {
+            Some(noise) => sampled.with_measurement_noise(noise).unwrap(),
+            None => sampled,
+        };
+        let run = simulate_sampled(&mut sampled, &y0, 0.0, 0.5, 1e-3, common::options()).unwrap();
+        assert!(run.completed(), "{noise:?}: {:?}", run.failure);
+        run
+    };
+    let noise = |theta: f64, seed: u64| {
+        Some(MeasurementNoise {
+            theta,
+            dtheta: 10.0 * theta,
+            seed,
+        })
+    };
+    let clean = run(None);
+    let zero = run(noise(0.0, 7));
+    assert_eq!(clean.table.rows(), zero.table.rows());
+    let a = run(noise(1e-4, 7));
+    let again = run(noise(1e-4, 7));
+    let other = run(noise(1e-4, 8));
+    assert_eq!(a.table.rows(), again.table.rows());
+    assert_ne!(a.table.rows(), other.table.rows());
+    let a3 = |r: &Recording| {
+        common::column(&r.table, "filter_identity")
+            .into_iter()
+            .fold(0.0, f64::max)
+    };
+    let louder = run(noise(1e-3, 7));
+    eprintln!(
+        "max |τ_f − Y_f φ|: clean {:.2e}, noise 1e-4 rad {:.2e}, 1e-3 rad {:.2e}",
+        a3(&clean),
+        a3(&a),
+        a3(&louder)
+    );
+    assert!(a3(&clean) < a3(&a) && a3(&a) < a3(&louder));
+    // Beyond the O(period) part, the residual grows in proportion to the noise
+    // (measured: 11.5× for 10× the noise).
+    let excess = (a3(&louder) - a3(&clean)) / (a3(&a) - a3(&clean));
+    assert!((5.0..=20.0).contains(&excess), "excess ratio {excess}");
+    let error = |r: &Recording| {
+        let e = common::vectors(&r.table, "e", 2);
+        e.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max)
+    };
+    eprintln!(
+        "max |e|: clean {:.2e} m, noise 1e-4 rad {:.2e} m",
+        error(&clean),
+        error(&a)
+    );
+}
+
+#[test]
+fn bad_noise_is_an_error() {
+    for (theta, dtheta) in [(-1e-3, 0.0), (0.0, f64::NAN), (f64::INFINITY, 0.0)] {
+        let (sampled, _) = paper_loop(&options()).unwrap();
+        let noise = MeasurementNoise {
+            theta,
+            dtheta,
+            seed: 1,
+        };
+        assert!(sampled.with_measurement_noise(noise).is_err());
+    }
 }

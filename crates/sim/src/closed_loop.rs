@@ -121,6 +121,58 @@ struct Hold {
     tau: Col<f64>,
     /// Scratch for the derivative computed at the start of a period.
     scratch: Vec<f64>,
+    /// Measurement noise added to each held sample, and its generator.
+    noise: Option<(MeasurementNoise, NormalSource)>,
+}
+
+/// Gaussian measurement noise of a sampled-data loop
+/// ([`ClosedLoop::with_measurement_noise`]): independent zero-mean normal
+/// errors on every joint's sampled angle and rate, from a seeded generator so
+/// that a run is reproducible.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeasurementNoise {
+    /// Standard deviation of each sampled joint angle (rad), ≥ 0.
+    pub theta: f64,
+    /// Standard deviation of each sampled joint rate (rad/s), ≥ 0.
+    pub dtheta: f64,
+    /// Seed of the generator.
+    pub seed: u64,
+}
+
+/// Standard normal numbers: SplitMix64 uniforms through Box–Muller.
+#[derive(Debug, Clone)]
+struct NormalSource {
+    state: u64,
+    spare: Option<f64>,
+}
+
+impl NormalSource {
+    fn new(seed: u64) -> Self {
+        Self {
+            state: seed,
+            spare: None,
+        }
+    }
+
+    /// A uniform number in (0, 1] (SplitMix64, top 53 bits).
+    fn uniform(&mut self) -> f64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        ((z >> 11) as f64 + 1.0) / (1u64 << 53) as f64
+    }
+
+    fn normal(&mut self) -> f64 {
+        if let Some(value) = self.spare.take() {
+            return value;
+        }
+        let radius = (-2.0 * self.uniform().ln()).sqrt();
+        let angle = std::f64::consts::TAU * self.uniform();
+        self.spare = Some(radius * angle.sin());
+        radius * angle.cos()
+    }
 }
 
 impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop<P, D, T, S, R> {
@@ -183,6 +235,7 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
                 dtheta: Col::zeros(n),
                 tau: Col::zeros(n),
                 scratch: vec![0.0; layout.dim()],
+                noise: None,
             },
         })
     }
@@ -200,7 +253,7 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
 
     /// Starts a sampling period at `(t, y)` (a sampled-data loop, as on a real
     /// robot at a fixed rate): the measurement `(θ_k, θ̇_k)` is taken from `y`
-    /// and held, the controller computes `τ_k` from it and its state in `y`,
+    /// (plus measurement noise, [`ClosedLoop::with_measurement_noise`]) and held, the controller computes `τ_k` from it and its state in `y`,
     /// and until the next `hold` (or [`ClosedLoop::release`]) the right-hand
     /// side feeds the plant the held `τ_k` (zero-order hold) while the
     /// controller's own states evolve by its ODE at the held measurement and the
@@ -218,18 +271,53 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
     pub fn hold(&mut self, t: f64, y: &[f64]) -> Result<(), LoopError> {
         let l = self.layout;
         check_shape("loop state", y.len(), 1, l.dim(), 1)?;
-        self.hold.active = false;
+        let hold = &mut self.hold;
+        for i in 0..l.n {
+            hold.theta[i] = y[i];
+            hold.dtheta[i] = y[l.n + i];
+        }
+        if let Some((noise, source)) = &mut hold.noise {
+            for i in 0..l.n {
+                hold.theta[i] += noise.theta * source.normal();
+                hold.dtheta[i] += noise.dtheta * source.normal();
+            }
+        }
+        // The controller's step at the held measurement gives τ_k; the
+        // derivative computed with it is discarded.
+        hold.active = true;
         let mut scratch = std::mem::take(&mut self.hold.scratch);
         let evaluated = self.rhs(t, y, &mut scratch);
         self.hold.scratch = scratch;
-        evaluated?;
+        if let Err(e) = evaluated {
+            self.hold.active = false;
+            return Err(e);
+        }
         for i in 0..l.n {
-            self.hold.theta[i] = y[i];
-            self.hold.dtheta[i] = y[l.n + i];
             self.hold.tau[i] = self.controller.torque()[i];
         }
-        self.hold.active = true;
         Ok(())
+    }
+
+    /// The same loop with Gaussian measurement noise on the samples of a
+    /// sampled-data loop ([`ClosedLoop::hold`], [`crate::simulate_sampled`]):
+    /// the controller sees `θ_k + n_θ`, `θ̇_k + n_θ̇`. The continuous loop
+    /// ([`crate::simulate`]) ignores it: white noise has no meaning inside an
+    /// ODE's right-hand side.
+    ///
+    /// # Errors
+    /// A standard deviation that is not finite and ≥ 0.
+    pub fn with_measurement_noise(mut self, noise: MeasurementNoise) -> Result<Self, LoopError> {
+        for (what, value) in [("theta noise", noise.theta), ("dtheta noise", noise.dtheta)] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(LoopError::Control(ControlError::InvalidGain {
+                    name: what,
+                    value,
+                    rule: "finite and >= 0",
+                }));
+            }
+        }
+        self.hold.noise = Some((noise, NormalSource::new(noise.seed)));
+        Ok(self)
     }
 
     /// Ends sampled-data operation: the right-hand side is the continuous loop again.

@@ -68,7 +68,7 @@ pub use chain_scenario::{
     ChainEstimate, ChainLoop, ChainScenario, ChainScenarioError, ChainSetup, Curve, CurveShape,
     RobotSource,
 };
-pub use closed_loop::{ClosedLoop, LoopError, LoopLayout};
+pub use closed_loop::{ClosedLoop, LoopError, LoopLayout, MeasurementNoise};
 pub use error::SimError;
 pub use ode::{
     Control, Dopri5, Dopri5Options, Integrator, OdeSystem, Outcome, Output, Rk4, Stats,

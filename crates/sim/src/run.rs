@@ -76,7 +76,7 @@ where
         ) => return Err(e),
         Err(e) => Some(e),
     };
-    let (table, failure) = tabulate(closed_loop, &samples, failure, |_, _, _| Ok(()));
+    let (table, failure) = tabulate(closed_loop, &samples, failure);
     Ok(Recording {
         table,
         failure,
@@ -84,14 +84,13 @@ where
     })
 }
 
-/// The recording rows of `samples` ([`ClosedLoop::sample_row`], after
-/// `prepare` at each); a row that cannot be evaluated ends the table and
-/// becomes the failure, unless one is already there.
+/// The recording rows of `samples` ([`ClosedLoop::sample_row`]); a row that
+/// cannot be evaluated ends the table and becomes the failure, unless one is
+/// already there.
 fn tabulate<P, D, T, S, R>(
     closed_loop: &mut ClosedLoop<P, D, T, S, R>,
     samples: &[(f64, Vec<f64>)],
     mut failure: Option<SimError<LoopError>>,
-    mut prepare: impl FnMut(&mut ClosedLoop<P, D, T, S, R>, f64, &[f64]) -> Result<(), LoopError>,
 ) -> (Table, Option<SimError<LoopError>>)
 where
     P: Dynamics,
@@ -104,9 +103,7 @@ where
     let mut table = Table::new(column_names(c.dof(), c.task_dim(), c.num_parameters()));
     let mut scratch = vec![0.0; closed_loop.dim()];
     for (t, y) in samples {
-        let row =
-            prepare(closed_loop, *t, y).and_then(|()| closed_loop.sample_row(*t, y, &mut scratch));
-        match row {
+        match closed_loop.sample_row(*t, y, &mut scratch) {
             Ok(row) => {
                 table.push(row);
             }
@@ -126,7 +123,8 @@ where
 /// measurement ([`ClosedLoop::hold`]). Each period is integrated by
 /// Dormand–Prince 5(4) (`options`), restarted at every sampling instant, where
 /// the held torque jumps. One row is recorded per sampling instant, with the
-/// diagnostics the controller computed there; the loop is released at the end.
+/// diagnostics the controller computed there from its (possibly noisy)
+/// measurement; the loop is released at the end.
 ///
 /// # Errors
 /// As [`simulate`]; a `period` that is not finite and `> 0` is
@@ -165,20 +163,32 @@ where
     }
     let mut solver = Dopri5::new(dim, options).map_err(SimError::widen)?;
     let mut stats = Stats::default();
-    let mut samples = vec![(t0, y0.to_vec())];
+    let c = closed_loop.controller();
+    let mut table = Table::new(column_names(c.dof(), c.task_dim(), c.num_parameters()));
+    let mut scratch = vec![0.0; dim];
     let mut y = y0.to_vec();
     let mut failure = None;
     let mut k: u64 = 0;
     loop {
         let start = t0 + k as f64 * period;
+        // Each sampling instant: hold the measurement, record the row the
+        // controller computed from it, then move over the period.
+        let row = closed_loop
+            .hold(start, &y)
+            .and_then(|()| closed_loop.sample_row(start, &y, &mut scratch));
+        match row {
+            Ok(row) => {
+                table.push(row);
+            }
+            Err(source) => {
+                failure = Some(SimError::System { t: start, source });
+                break;
+            }
+        }
         if t1 - start <= 1e-12 * period {
             break;
         }
         let end = (t0 + (k + 1) as f64 * period).min(t1);
-        if let Err(source) = closed_loop.hold(start, &y) {
-            failure = Some(SimError::System { t: start, source });
-            break;
-        }
         let mut last = None;
         let outcome = solver.integrate(closed_loop, start, &y, end, Output::Steps, |t, state| {
             last = Some((t, state.to_vec()));
@@ -194,12 +204,8 @@ where
         }
         let Some((_, state)) = last else { break };
         y = state;
-        samples.push((end, y.clone()));
         k += 1;
     }
-    // Each recorded row re-evaluates the controller at its sampling instant,
-    // where the held measurement is the state itself.
-    let (table, failure) = tabulate(closed_loop, &samples, failure, |cl, t, y| cl.hold(t, y));
     closed_loop.release();
     Ok(Recording {
         table,
