@@ -2,51 +2,17 @@
 //! of the tool frame's origin (m = 3), with analytic `J`, `J̇` and the second
 //! directional derivative of `J`.
 
+use crate::chain_geometry::{ChainGeometry, Frames, Real};
 use crate::{KinematicsError, TaskMap};
 use faer::{ColMut, ColRef, MatMut};
-use nalgebra::{Matrix3, SMatrix, Vector3};
-use num_dual::{Dual64, DualNum};
+use nalgebra::Vector3;
+use num_dual::Dual64;
 use selfmotion_model::ModelError;
-use selfmotion_model::chain::{JointKind, SerialChain};
+use selfmotion_model::chain::SerialChain;
 use selfmotion_model::check::{check_col, check_shape};
 
 /// Number of task coordinates of a [`ChainTaskMap`]: the tool position.
 const TASK_DIM: usize = 3;
-
-/// The scalars the recursions run on: `f64`, and `Dual64` for the second rate.
-trait Real: DualNum<Primitive = f64> + Copy {}
-
-impl<T: DualNum<Primitive = f64> + Copy> Real for T {}
-
-/// A constant `f64` matrix as a matrix of `T` (free for `T = f64`).
-fn lift<T: Real, const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> SMatrix<T, R, C> {
-    m.map(T::from)
-}
-
-/// How a joint places its child body in its parent body's frame, with the
-/// joint's origin rotation `R_o` folded in.
-#[derive(Debug, Clone, PartialEq)]
-enum Motion {
-    /// `R_o Rot(a, θ) = fixed + cos θ · cosine + sin θ · sine` (Rodrigues:
-    /// `fixed = R_o a aᵀ`, `cosine = R_o (1 − a aᵀ)`, `sine = R_o [a]ₓ`).
-    Revolute {
-        fixed: Matrix3<f64>,
-        cosine: Matrix3<f64>,
-        sine: Matrix3<f64>,
-    },
-    /// `R_o` (the joint translates by `θ a` and does not rotate).
-    Prismatic { rotation: Matrix3<f64> },
-}
-
-/// The constant geometry of one joint, in its parent body's frame.
-#[derive(Debug, Clone, PartialEq)]
-struct JointGeometry {
-    /// Origin of the joint frame (m).
-    offset: Vector3<f64>,
-    /// Unit joint axis `R_o a`.
-    axis: Vector3<f64>,
-    motion: Motion,
-}
 
 /// Task map of a spatial serial chain: `x(θ) ∈ R³` is the world position (m)
 /// of the tool frame's origin, for any chain of revolute and prismatic joints
@@ -57,38 +23,11 @@ struct JointGeometry {
 /// eq. (4) has columns
 /// `J_j = z_j × (p − p_j)` (revolute, m/rad) or `J_j = z_j` (prismatic, m/m),
 /// in the world frame. It keeps only the chain's joint kinds, origins, axes,
-/// base pose and tool origin, so it is cheap to clone. The controller needs
+/// base pose and tool pose, so it is cheap to clone. The controller needs
 /// redundancy, so the chain must have `n > 3` joints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainTaskMap {
-    base_rotation: Matrix3<f64>,
-    base_translation: Vector3<f64>,
-    joints: Vec<JointGeometry>,
-    /// Tool frame origin in the last body's frame (m).
-    tool: Vector3<f64>,
-}
-
-/// World-frame quantities of one evaluation, per joint.
-#[derive(Debug, Clone)]
-struct Frames<T> {
-    /// World unit axes `z_j`.
-    axis: Vec<Vector3<T>>,
-    /// World joint-frame origins `p_j` (m).
-    point: Vec<Vector3<T>>,
-    /// Angular velocity `ω_{j−1}` of the parent body of joint `j` along the
-    /// rate direction (rad/s).
-    omega: Vec<Vector3<T>>,
-}
-
-impl<T: Real> Frames<T> {
-    fn new(n: usize) -> Self {
-        let zero = Vector3::from_element(T::from(0.0));
-        Self {
-            axis: vec![zero; n],
-            point: vec![zero; n],
-            omega: vec![zero; n],
-        }
-    }
+    geometry: ChainGeometry,
 }
 
 /// Scratch memory of a [`ChainTaskMap`]: the world axes and joint origins,
@@ -111,76 +50,12 @@ impl ChainTaskMap {
         if n <= TASK_DIM {
             return Err(KinematicsError::NotRedundant { n, m: TASK_DIM });
         }
-        let joints = chain
-            .joints()
-            .iter()
-            .map(|joint| {
-                let rotation = joint.origin.rotation.to_rotation_matrix().into_inner();
-                let a = joint.axis.into_inner();
-                let motion = match joint.kind {
-                    JointKind::Revolute => {
-                        let outer = a * a.transpose();
-                        Motion::Revolute {
-                            fixed: rotation * outer,
-                            cosine: rotation * (Matrix3::identity() - outer),
-                            sine: rotation * a.cross_matrix(),
-                        }
-                    }
-                    JointKind::Prismatic => Motion::Prismatic { rotation },
-                };
-                JointGeometry {
-                    offset: joint.origin.translation.vector,
-                    axis: rotation * a,
-                    motion,
-                }
-            })
-            .collect();
         Ok(Self {
-            base_rotation: chain.base().rotation.to_rotation_matrix().into_inner(),
-            base_translation: chain.base().translation.vector,
-            joints,
-            tool: chain.tool().translation.vector,
+            geometry: ChainGeometry::new(chain),
         })
     }
 
-    /// Forward pass `ᵂT_j = ᵂT_{j−1} · origin_j · motion_j(θ_j)`: fills the
-    /// world axes `z_j` and joint origins `p_j`, returns the tool origin `p`.
-    fn place<T: Real>(&self, theta: impl Fn(usize) -> T, frames: &mut Frames<T>) -> Vector3<T> {
-        let mut rotation: Matrix3<T> = lift(&self.base_rotation);
-        let mut origin: Vector3<T> = lift(&self.base_translation);
-        for (j, joint) in self.joints.iter().enumerate() {
-            let point = origin + rotation * lift(&joint.offset);
-            let axis = rotation * lift(&joint.axis);
-            frames.axis[j] = axis;
-            frames.point[j] = point;
-            match &joint.motion {
-                Motion::Revolute {
-                    fixed,
-                    cosine,
-                    sine,
-                } => {
-                    let (s, c) = theta(j).sin_cos();
-                    rotation *= lift(fixed) + lift(cosine) * c + lift(sine) * s;
-                    origin = point;
-                }
-                Motion::Prismatic { rotation: r } => {
-                    rotation *= lift(r);
-                    origin = point + axis * theta(j);
-                }
-            }
-        }
-        origin + rotation * lift(&self.tool)
-    }
-
-    /// Column `j` of `J`: `z_j × (p − p_j)` (revolute) or `z_j` (prismatic).
-    fn column<T: Real>(&self, frames: &Frames<T>, tip: &Vector3<T>, j: usize) -> Vector3<T> {
-        match self.joints[j].motion {
-            Motion::Revolute { .. } => frames.axis[j].cross(&(tip - frames.point[j])),
-            Motion::Prismatic { .. } => frames.axis[j],
-        }
-    }
-
-    /// Columns of `J̇(θ, u)` after [`ChainTaskMap::place`], passed to `sink`.
+    /// Columns of `J̇(θ, u)` after `ChainGeometry::place`, passed to `sink`.
     ///
     /// With `ω_{j−1} = Σ_{k<j, revolute} z_k u_k` the angular velocity of
     /// joint `j`'s parent body, `ż_j = ω_{j−1} × z_j` and
@@ -194,25 +69,24 @@ impl ChainTaskMap {
         mut sink: impl FnMut(usize, Vector3<T>),
     ) {
         let mut omega = Vector3::from_element(T::from(0.0));
-        for (j, joint) in self.joints.iter().enumerate() {
+        for j in 0..self.geometry.dof() {
             frames.omega[j] = omega;
-            if let Motion::Revolute { .. } = joint.motion {
+            if self.geometry.is_revolute(j) {
                 omega += frames.axis[j] * T::from(u[j]);
             }
         }
         let mut suffix = Vector3::from_element(T::from(0.0));
-        for j in (0..self.joints.len()).rev() {
-            suffix += self.column(frames, tip, j) * T::from(u[j]);
+        for j in (0..self.geometry.dof()).rev() {
+            suffix += self.geometry.column(frames, tip, j) * T::from(u[j]);
             let (z, w) = (&frames.axis[j], &frames.omega[j]);
             let z_rate = w.cross(z);
             sink(
                 j,
-                match self.joints[j].motion {
-                    Motion::Revolute { .. } => {
-                        let r = tip - frames.point[j];
-                        z_rate.cross(&r) + z.cross(&(w.cross(&r) + suffix))
-                    }
-                    Motion::Prismatic { .. } => z_rate,
+                if self.geometry.is_revolute(j) {
+                    let r = tip - frames.point[j];
+                    z_rate.cross(&r) + z.cross(&(w.cross(&r) + suffix))
+                } else {
+                    z_rate
                 },
             );
         }
@@ -220,13 +94,19 @@ impl ChainTaskMap {
 
     /// Checks `theta` and that `ws` was made by a map with this `n`.
     fn check_theta(&self, ws: &ChainWorkspace, theta: ColRef<'_, f64>) -> Result<(), ModelError> {
-        let n = self.joints.len();
+        let n = self.geometry.dof();
         check_shape("workspace", ws.real.axis.len(), 1, n, 1)?;
         check_col("theta", theta, n)
     }
 
     fn check_out(&self, what: &'static str, out: &MatMut<'_, f64>) -> Result<(), ModelError> {
-        check_shape(what, out.nrows(), out.ncols(), TASK_DIM, self.joints.len())
+        check_shape(
+            what,
+            out.nrows(),
+            out.ncols(),
+            TASK_DIM,
+            self.geometry.dof(),
+        )
     }
 }
 
@@ -241,7 +121,7 @@ impl TaskMap for ChainTaskMap {
     type Workspace = ChainWorkspace;
 
     fn dof(&self) -> usize {
-        self.joints.len()
+        self.geometry.dof()
     }
 
     /// Always 3: the tool position.
@@ -250,7 +130,7 @@ impl TaskMap for ChainTaskMap {
     }
 
     fn workspace(&self) -> ChainWorkspace {
-        let n = self.joints.len();
+        let n = self.geometry.dof();
         ChainWorkspace {
             real: Frames::new(n),
             dual: Frames::new(n),
@@ -267,7 +147,7 @@ impl TaskMap for ChainTaskMap {
     ) -> Result<(), KinematicsError> {
         self.check_theta(ws, theta)?;
         check_shape("x output", out.nrows(), 1, TASK_DIM, 1)?;
-        let tip = self.place(|j| theta[j], &mut ws.real);
+        let tip = self.geometry.place(|j| theta[j], &mut ws.real);
         for r in 0..TASK_DIM {
             out[r] = tip[r];
         }
@@ -284,9 +164,11 @@ impl TaskMap for ChainTaskMap {
     ) -> Result<(), KinematicsError> {
         self.check_theta(ws, theta)?;
         self.check_out("J output", &out)?;
-        let tip = self.place(|j| theta[j], &mut ws.real);
-        for j in 0..self.joints.len() {
-            write_column(&mut out, j, &self.column(&ws.real, &tip, j), |v| *v);
+        let tip = self.geometry.place(|j| theta[j], &mut ws.real);
+        for j in 0..self.geometry.dof() {
+            write_column(&mut out, j, &self.geometry.column(&ws.real, &tip, j), |v| {
+                *v
+            });
         }
         Ok(())
     }
@@ -303,9 +185,9 @@ impl TaskMap for ChainTaskMap {
         mut out: MatMut<'_, f64>,
     ) -> Result<(), KinematicsError> {
         self.check_theta(ws, theta)?;
-        check_col("dtheta", dtheta, self.joints.len())?;
+        check_col("dtheta", dtheta, self.geometry.dof())?;
         self.check_out("Jdot output", &out)?;
-        let tip = self.place(|j| theta[j], &mut ws.real);
+        let tip = self.geometry.place(|j| theta[j], &mut ws.real);
         self.rate_columns(&mut ws.real, &tip, dtheta, |j, v| {
             write_column(&mut out, j, &v, |v| *v);
         });
@@ -324,10 +206,12 @@ impl TaskMap for ChainTaskMap {
         mut out: MatMut<'_, f64>,
     ) -> Result<(), KinematicsError> {
         self.check_theta(ws, theta)?;
-        check_col("u", u, self.joints.len())?;
-        check_col("w", w, self.joints.len())?;
+        check_col("u", u, self.geometry.dof())?;
+        check_col("w", w, self.geometry.dof())?;
         self.check_out("second-rate output", &out)?;
-        let tip = self.place(|j| Dual64::new(theta[j], w[j]), &mut ws.dual);
+        let tip = self
+            .geometry
+            .place(|j| Dual64::new(theta[j], w[j]), &mut ws.dual);
         self.rate_columns(&mut ws.dual, &tip, u, |j, v| {
             write_column(&mut out, j, &v, |v| v.eps);
         });

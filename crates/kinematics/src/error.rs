@@ -25,6 +25,16 @@ pub enum KinematicsError {
     /// A task needs at least one coordinate (`m ≥ 1`).
     #[error("a task needs at least one coordinate, got m = 0")]
     EmptyTask,
+    /// The rotation-vector coordinates of an orientation task are singular:
+    /// the angle `‖r‖` (rad) from the reference orientation is at or beyond
+    /// the accepted limit `π − margin`, where `log` is ambiguous at `‖r‖ = π`.
+    #[error("orientation coordinates near their singularity: |r| = {angle} rad >= {limit} rad")]
+    OrientationSingular {
+        /// The rotation angle `‖r‖` (rad).
+        angle: f64,
+        /// The largest accepted angle (rad).
+        limit: f64,
+    },
     /// A task map needs more joints than task coordinates (`n > m`).
     #[error("a redundant task needs n > m, got n = {n}, m = {m}")]
     NotRedundant {

@@ -45,6 +45,8 @@
 #![allow(non_snake_case)]
 
 mod chain;
+mod chain_geometry;
+mod chain_pose;
 mod cholesky;
 mod error;
 mod planar;
@@ -52,6 +54,7 @@ mod redundancy;
 mod task_map;
 
 pub use chain::{ChainTaskMap, ChainWorkspace};
+pub use chain_pose::{ChainPoseMap, ChainPoseWorkspace};
 pub use error::KinematicsError;
 pub use planar::{PlanarTask, PlanarTaskMap, PlanarWorkspace};
 pub use redundancy::Redundancy;
