@@ -14,7 +14,9 @@
 //! [`TaskMap`] is the interface of a forward-kinematic map (`x`, `J`, `J̇` and
 //! the second directional derivative of `J`); [`PlanarTaskMap`] implements it
 //! for planar arms, [`ChainTaskMap`] for the tool position of spatial serial
-//! chains (m = 3). [`Redundancy`] turns `(J, J̇)` into `J⁺`, `d/dt J⁺`,
+//! chains (m = 3) and [`ChainPoseMap`] for their tool position and orientation
+//! (m = 6, the orientation as a rotation vector relative to a reference,
+//! singular at a rotation of π). [`Redundancy`] turns `(J, J̇)` into `J⁺`, `d/dt J⁺`,
 //! `I − J⁺J`, `J_φ` and `d/dt(J⁺J)`, refusing a Jacobian whose smallest
 //! singular value is below a bound `δ` (Remark 2). Evaluations write into
 //! preallocated buffers and never allocate.
