@@ -7,7 +7,6 @@ use crate::{KinematicsError, TaskMap};
 use faer::{ColMut, ColRef, MatMut};
 use nalgebra::Vector3;
 use num_dual::Dual64;
-use selfmotion_model::ModelError;
 use selfmotion_model::chain::SerialChain;
 use selfmotion_model::check::{check_col, check_shape};
 
@@ -91,23 +90,6 @@ impl ChainTaskMap {
             );
         }
     }
-
-    /// Checks `theta` and that `ws` was made by a map with this `n`.
-    fn check_theta(&self, ws: &ChainWorkspace, theta: ColRef<'_, f64>) -> Result<(), ModelError> {
-        let n = self.geometry.dof();
-        check_shape("workspace", ws.real.axis.len(), 1, n, 1)?;
-        check_col("theta", theta, n)
-    }
-
-    fn check_out(&self, what: &'static str, out: &MatMut<'_, f64>) -> Result<(), ModelError> {
-        check_shape(
-            what,
-            out.nrows(),
-            out.ncols(),
-            TASK_DIM,
-            self.geometry.dof(),
-        )
-    }
 }
 
 /// Writes the 3-vector `v` (through `part`) into column `j` of `out`.
@@ -145,7 +127,7 @@ impl TaskMap for ChainTaskMap {
         theta: ColRef<'_, f64>,
         mut out: ColMut<'_, f64>,
     ) -> Result<(), KinematicsError> {
-        self.check_theta(ws, theta)?;
+        self.geometry.check_theta(&ws.real, theta)?;
         check_shape("x output", out.nrows(), 1, TASK_DIM, 1)?;
         let tip = self.geometry.place(|j| theta[j], &mut ws.real);
         for r in 0..TASK_DIM {
@@ -162,8 +144,8 @@ impl TaskMap for ChainTaskMap {
         theta: ColRef<'_, f64>,
         mut out: MatMut<'_, f64>,
     ) -> Result<(), KinematicsError> {
-        self.check_theta(ws, theta)?;
-        self.check_out("J output", &out)?;
+        self.geometry.check_theta(&ws.real, theta)?;
+        self.geometry.check_out("J output", &out, TASK_DIM)?;
         let tip = self.geometry.place(|j| theta[j], &mut ws.real);
         for j in 0..self.geometry.dof() {
             write_column(&mut out, j, &self.geometry.column(&ws.real, &tip, j), |v| {
@@ -184,9 +166,9 @@ impl TaskMap for ChainTaskMap {
         dtheta: ColRef<'_, f64>,
         mut out: MatMut<'_, f64>,
     ) -> Result<(), KinematicsError> {
-        self.check_theta(ws, theta)?;
+        self.geometry.check_theta(&ws.real, theta)?;
         check_col("dtheta", dtheta, self.geometry.dof())?;
-        self.check_out("Jdot output", &out)?;
+        self.geometry.check_out("Jdot output", &out, TASK_DIM)?;
         let tip = self.geometry.place(|j| theta[j], &mut ws.real);
         self.rate_columns(&mut ws.real, &tip, dtheta, |j, v| {
             write_column(&mut out, j, &v, |v| *v);
@@ -205,10 +187,11 @@ impl TaskMap for ChainTaskMap {
         w: ColRef<'_, f64>,
         mut out: MatMut<'_, f64>,
     ) -> Result<(), KinematicsError> {
-        self.check_theta(ws, theta)?;
+        self.geometry.check_theta(&ws.real, theta)?;
         check_col("u", u, self.geometry.dof())?;
         check_col("w", w, self.geometry.dof())?;
-        self.check_out("second-rate output", &out)?;
+        self.geometry
+            .check_out("second-rate output", &out, TASK_DIM)?;
         let tip = self
             .geometry
             .place(|j| Dual64::new(theta[j], w[j]), &mut ws.dual);

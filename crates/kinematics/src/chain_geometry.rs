@@ -2,9 +2,12 @@
 //! joint geometry of a [`SerialChain`] and a forward pass generic over the
 //! scalar (`f64` and dual numbers).
 
+use faer::{ColRef, MatMut};
 use nalgebra::{Matrix3, SMatrix, Vector3};
 use num_dual::DualNum;
+use selfmotion_model::ModelError;
 use selfmotion_model::chain::{JointKind, SerialChain};
+use selfmotion_model::check::{check_col, check_shape};
 
 /// The scalars the recursions run on: `f64`, and dual numbers for derivatives.
 pub(crate) trait Real: DualNum<Primitive = f64> + Copy {}
@@ -121,6 +124,28 @@ impl ChainGeometry {
     }
 
     /// Number of joints `n`.
+    /// Checks that a workspace's real frames (`frames`) fit this chain and
+    /// that `theta` has n finite entries.
+    pub(crate) fn check_theta(
+        &self,
+        frames: &Frames<f64>,
+        theta: ColRef<'_, f64>,
+    ) -> Result<(), ModelError> {
+        let n = self.dof();
+        check_shape("workspace", frames.axis.len(), 1, n, 1)?;
+        check_col("theta", theta, n)
+    }
+
+    /// Checks that a Jacobian-shaped output is m×n.
+    pub(crate) fn check_out(
+        &self,
+        what: &'static str,
+        out: &MatMut<'_, f64>,
+        m: usize,
+    ) -> Result<(), ModelError> {
+        check_shape(what, out.nrows(), out.ncols(), m, self.dof())
+    }
+
     pub(crate) fn dof(&self) -> usize {
         self.joints.len()
     }

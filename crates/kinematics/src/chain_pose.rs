@@ -263,27 +263,6 @@ impl ChainPoseMap {
         }
         Ok(())
     }
-
-    /// Checks `theta` and that `ws` was made by a map with this `n`.
-    fn check_theta(
-        &self,
-        ws: &ChainPoseWorkspace,
-        theta: ColRef<'_, f64>,
-    ) -> Result<(), ModelError> {
-        let n = self.geometry.dof();
-        check_shape("workspace", ws.real.axis.len(), 1, n, 1)?;
-        check_col("theta", theta, n)
-    }
-
-    fn check_out(&self, what: &'static str, out: &MatMut<'_, f64>) -> Result<(), ModelError> {
-        check_shape(
-            what,
-            out.nrows(),
-            out.ncols(),
-            TASK_DIM,
-            self.geometry.dof(),
-        )
-    }
 }
 
 impl TaskMap for ChainPoseMap {
@@ -319,7 +298,7 @@ impl TaskMap for ChainPoseMap {
         theta: ColRef<'_, f64>,
         mut out: ColMut<'_, f64>,
     ) -> Result<(), KinematicsError> {
-        self.check_theta(ws, theta)?;
+        self.geometry.check_theta(&ws.real, theta)?;
         check_shape("x output", out.nrows(), 1, TASK_DIM, 1)?;
         let (tool, r) = self.pose(|j| theta[j], &mut ws.real)?;
         for i in 0..3 {
@@ -341,8 +320,8 @@ impl TaskMap for ChainPoseMap {
         theta: ColRef<'_, f64>,
         mut out: MatMut<'_, f64>,
     ) -> Result<(), KinematicsError> {
-        self.check_theta(ws, theta)?;
-        self.check_out("J output", &out)?;
+        self.geometry.check_theta(&ws.real, theta)?;
+        self.geometry.check_out("J output", &out, TASK_DIM)?;
         self.columns(
             |j| theta[j],
             &mut ws.real,
@@ -365,9 +344,9 @@ impl TaskMap for ChainPoseMap {
         dtheta: ColRef<'_, f64>,
         mut out: MatMut<'_, f64>,
     ) -> Result<(), KinematicsError> {
-        self.check_theta(ws, theta)?;
+        self.geometry.check_theta(&ws.real, theta)?;
         check_col("dtheta", dtheta, self.geometry.dof())?;
-        self.check_out("Jdot output", &out)?;
+        self.geometry.check_out("Jdot output", &out, TASK_DIM)?;
         self.columns(
             |j| Dual64::new(theta[j], dtheta[j]),
             &mut ws.dual,
@@ -389,10 +368,11 @@ impl TaskMap for ChainPoseMap {
         w: ColRef<'_, f64>,
         mut out: MatMut<'_, f64>,
     ) -> Result<(), KinematicsError> {
-        self.check_theta(ws, theta)?;
+        self.geometry.check_theta(&ws.real, theta)?;
         check_col("u", u, self.geometry.dof())?;
         check_col("w", w, self.geometry.dof())?;
-        self.check_out("second-rate output", &out)?;
+        self.geometry
+            .check_out("second-rate output", &out, TASK_DIM)?;
         self.columns(
             |j| HyperDual64::new(theta[j], u[j], w[j], 0.0),
             &mut ws.hyper,
