@@ -6,7 +6,9 @@ use proptest::prelude::*;
 use selfmotion_model::ModelError;
 use selfmotion_model::symmetric_eigen::{JACOBI_MAX_DIM, SymmetricEigen, eigen_in_place};
 
-/// Sweeps observed to suffice for k ≤ 8 (the documented bound).
+/// The documented sweep bound for k ≤ 8. Measured with the per-entry threshold
+/// over 400 000 matrices of each kind below: random spectra at most 7 sweeps,
+/// exactly repeated eigenvalues at most 10 (12 of them needed 10).
 const SWEEP_BOUND: usize = 10;
 
 /// A random symmetric k×k matrix, k from 1 to 8, possibly indefinite.
@@ -145,6 +147,110 @@ proptest! {
         let gram = scaled_vectors.transpose() * &scaled_vectors - Mat::<f64>::identity(a.nrows(), a.nrows());
         prop_assert!(gram.norm_l2() <= 1e-13);
     }
+}
+
+/// An 8×8 `Q D Qᵀ` with eigenvalues −1 (three times), 0 and 2 (four times),
+/// found by the `repeated_eigenvalues` proptest in CI: under the former
+/// stopping rule (`off(A)² ≤ ε²‖A‖_F²` over all entries) rounding noise inside
+/// the clusters kept `off(A)` above the bound and it took 11 sweeps (over
+/// 50 000 random ones of this kind, up to 30). The per-entry threshold stops it within
+/// the bound, and the spectrum is still resolved to `ε ‖A‖_F`.
+#[test]
+fn clustered_spectrum_found_in_ci() {
+    let rows: [[f64; 8]; 8] = [
+        [
+            1.4037238071676406,
+            0.5393591604215389,
+            0.3346433736625736,
+            -0.4833543090466575,
+            0.45390972613613306,
+            0.14484977398062127,
+            0.5184307760022753,
+            0.4514084864918262,
+        ],
+        [
+            0.5393591604215389,
+            0.510040172681386,
+            0.3155535510963036,
+            0.546678331170306,
+            0.23621975116973878,
+            0.5084206607446445,
+            -0.07812591953212154,
+            -0.31321385171121396,
+        ],
+        [
+            0.3346433736625736,
+            0.3155535510963036,
+            -0.04610379264441668,
+            -0.2012602095313781,
+            -0.6591484713380388,
+            0.8206969116602177,
+            -0.7093124582157124,
+            0.27001036498006037,
+        ],
+        [
+            -0.4833543090466575,
+            0.546678331170306,
+            -0.2012602095313781,
+            1.1157034122878038,
+            0.5749062692642496,
+            0.6975599696923214,
+            0.2381569802679229,
+            -0.33724527022010214,
+        ],
+        [
+            0.45390972613613306,
+            0.23621975116973878,
+            -0.6591484713380388,
+            0.5749062692642496,
+            1.0261593608683386,
+            -0.7407214726114736,
+            -0.5789615651671016,
+            0.24095136893097346,
+        ],
+        [
+            0.14484977398062127,
+            0.5084206607446445,
+            0.8206969116602177,
+            0.6975599696923214,
+            -0.7407214726114736,
+            0.18391980231096705,
+            -0.14736781904328355,
+            -0.001966943424606926,
+        ],
+        [
+            0.5184307760022753,
+            -0.07812591953212154,
+            -0.7093124582157124,
+            0.2381569802679229,
+            -0.5789615651671016,
+            -0.14736781904328355,
+            1.3532450881142382,
+            -0.5692053950441294,
+        ],
+        [
+            0.4514084864918262,
+            -0.31321385171121396,
+            0.27001036498006037,
+            -0.33724527022010214,
+            0.24095136893097346,
+            -0.001966943424606926,
+            -0.5692053950441294,
+            -0.5466878507859644,
+        ],
+    ];
+    let a = Mat::from_fn(8, 8, |i, j| rows[i][j]);
+    let (values, vectors, sweeps) = decompose(&a);
+    let expected = [-1.0, -1.0, -1.0, 0.0, 2.0, 2.0, 2.0, 2.0];
+    for (i, &e) in expected.iter().enumerate() {
+        assert!(
+            (values[i] - e).abs() <= 1e-12 * a.norm_l2(),
+            "λ{i} = {}",
+            values[i]
+        );
+    }
+    assert_decomposition(&a, &values, &vectors).unwrap();
+    assert!(sweeps <= SWEEP_BOUND, "{sweeps} sweeps");
 }
 
 #[test]
