@@ -52,6 +52,17 @@ pub enum ModelError {
         /// Iterations (sweeps) performed.
         iterations: usize,
     },
+    /// A matrix that must be positive definite (or the Cholesky factor of
+    /// one) has a pivot that is not finite and > 0.
+    #[error("{what}: pivot {pivot} is {value}, not finite and > 0")]
+    NotPositiveDefinite {
+        /// Which matrix.
+        what: &'static str,
+        /// Index of the offending pivot (diagonal entry).
+        pivot: usize,
+        /// Its value.
+        value: f64,
+    },
     /// An operation that holds for all-revolute chains only met a prismatic joint.
     #[error("{operation} needs revolute joints only; joint {joint} is prismatic")]
     RevoluteOnly {

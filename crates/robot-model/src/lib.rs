@@ -67,6 +67,7 @@ mod absolute_angles;
 mod certificate;
 pub mod chain;
 pub mod check;
+pub mod dense;
 mod dynamics;
 mod error;
 mod paper_arm;

@@ -1,0 +1,200 @@
+//! Small dense kernels for per-step hot paths: copying a matrix, a
+//! matrix-vector product and solving with a Cholesky factor, by plain loops
+//! over contiguous columns.
+//!
+//! faer's general routines carry a fixed cost per call (shape dispatch, SIMD
+//! set-up, stack scratch) of some tens of nanoseconds, which dominates at the
+//! sizes a controller step meets (n ≤ 7 joints, p ≤ ~80 parameters, measured
+//! in the benches of `benches/controller.rs`). These kernels do the same
+//! arithmetic without that cost; faer remains the tool for factorizations and
+//! large products. Both are property-tested against faer.
+//!
+//! ```
+//! use faer::{mat, Mat, Side};
+//! use selfmotion_model::dense;
+//!
+//! let a = mat![[4.0, 2.0], [2.0, 3.0]];
+//! let l = a.llt(Side::Lower).unwrap().L().to_owned();
+//! let mut x = mat![[2.0], [1.0]];
+//! dense::cholesky_solve_in_place(l.as_ref(), x.as_mut()).unwrap();
+//! // A x = b
+//! let residual = &a * &x - mat![[2.0], [1.0]];
+//! assert!(residual.norm_max() < 1e-15);
+//!
+//! let mut copy = Mat::<f64>::zeros(2, 2);
+//! dense::copy(copy.as_mut(), a.as_ref()).unwrap();
+//! assert_eq!(copy, a);
+//! ```
+
+use crate::ModelError;
+use crate::check::check_shape;
+use faer::reborrow::ReborrowMut;
+use faer::{ColMut, ColRef, MatMut, MatRef};
+
+/// Overwrites `dst` with `src` (same shape, any strides); columns are copied as
+/// slices when both are column-major.
+///
+/// # Errors
+/// [`ModelError::Dimension`] if the shapes differ.
+pub fn copy(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) -> Result<(), ModelError> {
+    check_shape(
+        "copy destination",
+        dst.nrows(),
+        dst.ncols(),
+        src.nrows(),
+        src.ncols(),
+    )?;
+    if let (Some(mut d), Some(s)) = (dst.rb_mut().try_as_col_major_mut(), src.try_as_col_major()) {
+        for j in 0..s.ncols() {
+            d.rb_mut()
+                .col_mut(j)
+                .as_slice_mut()
+                .copy_from_slice(s.col(j).as_slice());
+        }
+        return Ok(());
+    }
+    for j in 0..src.ncols() {
+        for i in 0..src.nrows() {
+            dst[(i, j)] = src[(i, j)];
+        }
+    }
+    Ok(())
+}
+
+/// Overwrites `rhs` (k×r) with `A⁻¹ rhs`, where `A = L Lᵀ` and `L` (k×k) is the
+/// lower Cholesky factor of `A`: forward substitution `L Y = B`, then back
+/// substitution `Lᵀ X = Y`, column by column. Only the lower triangle of `l`
+/// is read. Accuracy: that of a backward-stable triangular solve.
+///
+/// # Errors
+/// [`ModelError::Dimension`] for a non-square `l` or `rhs` without k rows;
+/// [`ModelError::NotPositiveDefinite`] for a diagonal entry of `l` that is not
+/// finite and > 0 (then `l` is no Cholesky factor); `rhs` is unchanged then.
+pub fn cholesky_solve_in_place(
+    l: MatRef<'_, f64>,
+    mut rhs: MatMut<'_, f64>,
+) -> Result<(), ModelError> {
+    let k = l.nrows();
+    check_shape("Cholesky factor", k, l.ncols(), k, k)?;
+    check_shape("right-hand side", rhs.nrows(), rhs.ncols(), k, rhs.ncols())?;
+    for j in 0..k {
+        let pivot = l[(j, j)];
+        if !(pivot.is_finite() && pivot > 0.0) {
+            return Err(ModelError::NotPositiveDefinite {
+                what: "Cholesky factor",
+                pivot: j,
+                value: pivot,
+            });
+        }
+    }
+    if let (Some(l), Some(mut b)) = (l.try_as_col_major(), rhs.rb_mut().try_as_col_major_mut()) {
+        for c in 0..b.ncols() {
+            let b = b.rb_mut().col_mut(c).as_slice_mut();
+            for j in 0..k {
+                let column = &l.col(j).as_slice()[j..];
+                b[j] /= column[0];
+                let bj = b[j];
+                for (bi, lij) in b[j + 1..].iter_mut().zip(&column[1..]) {
+                    *bi -= lij * bj;
+                }
+            }
+            for j in (0..k).rev() {
+                let column = &l.col(j).as_slice()[j..];
+                let mut s = b[j];
+                for (bi, lij) in b[j + 1..].iter().zip(&column[1..]) {
+                    s -= lij * bi;
+                }
+                b[j] = s / column[0];
+            }
+        }
+        return Ok(());
+    }
+    for c in 0..rhs.ncols() {
+        let mut b = rhs.rb_mut().col_mut(c);
+        for j in 0..k {
+            b[j] /= l[(j, j)];
+            let bj = b[j];
+            for i in j + 1..k {
+                b[i] -= l[(i, j)] * bj;
+            }
+        }
+        for j in (0..k).rev() {
+            let mut s = b[j];
+            for i in j + 1..k {
+                s -= l[(i, j)] * b[i];
+            }
+            b[j] = s / l[(j, j)];
+        }
+    }
+    Ok(())
+}
+
+/// `out ← β out + α A x` (A m×n, x n, out m). With `β = 0` the old `out` is
+/// not read (it may hold NaN). A column-major `A` is traversed by columns
+/// (axpy), a row-major one (the transpose of a column-major matrix, such as
+/// `Wᵀ`) by rows (dot products), anything else entry by entry; contiguous
+/// vectors are used as slices.
+///
+/// # Errors
+/// [`ModelError::Dimension`] if `x` or `out` does not match `A`.
+pub fn gemv(
+    mut out: ColMut<'_, f64>,
+    beta: f64,
+    a: MatRef<'_, f64>,
+    x: ColRef<'_, f64>,
+    alpha: f64,
+) -> Result<(), ModelError> {
+    let (m, n) = (a.nrows(), a.ncols());
+    check_shape("gemv x", x.nrows(), 1, n, 1)?;
+    check_shape("gemv out", out.nrows(), 1, m, 1)?;
+    let (Some(mut o), Some(x)) = (out.rb_mut().try_as_col_major_mut(), x.try_as_col_major()) else {
+        for i in 0..m {
+            let mut s = 0.0;
+            for j in 0..n {
+                s += a[(i, j)] * x[j];
+            }
+            out[i] = if beta == 0.0 {
+                alpha * s
+            } else {
+                beta * out[i] + alpha * s
+            };
+        }
+        return Ok(());
+    };
+    let (o, x) = (o.rb_mut().as_slice_mut(), x.as_slice());
+    if let Some(a) = a.try_as_col_major() {
+        if beta == 0.0 {
+            o.fill(0.0);
+        } else if beta != 1.0 {
+            o.iter_mut().for_each(|v| *v *= beta);
+        }
+        for (j, &xj) in x.iter().enumerate() {
+            let xj = alpha * xj;
+            for (v, &aij) in o.iter_mut().zip(a.col(j).as_slice()) {
+                *v += aij * xj;
+            }
+        }
+    } else if let Some(at) = a.transpose().try_as_col_major() {
+        for (i, v) in o.iter_mut().enumerate() {
+            let s: f64 = at.col(i).as_slice().iter().zip(x).map(|(a, b)| a * b).sum();
+            *v = if beta == 0.0 {
+                alpha * s
+            } else {
+                beta * *v + alpha * s
+            };
+        }
+    } else {
+        for (i, v) in o.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for (j, &xj) in x.iter().enumerate() {
+                s += a[(i, j)] * xj;
+            }
+            *v = if beta == 0.0 {
+                alpha * s
+            } else {
+                beta * *v + alpha * s
+            };
+        }
+    }
+    Ok(())
+}
