@@ -1,12 +1,15 @@
 //! The Jacobi eigen-solver of `selfmotion_model::symmetric_eigen` against
-//! faer's self-adjoint EVD on well-conditioned SPD matrices of sizes 3, 8 and
-//! 16, eigenvalues only and with eigenvectors: where the crossover lies.
+//! faer's self-adjoint EVD on well-conditioned SPD matrices of sizes 3, 7, 8
+//! and 16, eigenvalues only and with eigenvectors: where the crossover lies;
+//! and `SmallestEigenvalue` (tridiagonal reduction + Laguerre), for when only
+//! `λ_min` is wanted.
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self, ComputeEigenvectors};
 use faer::{Col, Mat, Par};
+use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
 use selfmotion_model::symmetric_eigen::eigen_in_place;
 use std::hint::black_box;
 
@@ -21,7 +24,7 @@ fn spd(k: usize) -> Mat<f64> {
 
 fn symmetric_eigen(c: &mut Criterion) {
     let mut group = c.benchmark_group("symmetric eigen");
-    for k in [3, 8, 16] {
+    for k in [3, 7, 8, 16] {
         let a = spd(k);
         let mut work = a.clone();
         let mut values = Col::<f64>::zeros(k);
@@ -59,6 +62,10 @@ fn symmetric_eigen(c: &mut Criterion) {
                 })
             });
         }
+        let mut smallest = SmallestEigenvalue::new(k);
+        group.bench_function(format!("smallest only k={k}"), |b| {
+            b.iter(|| smallest.compute(black_box(a.as_ref())).unwrap())
+        });
     }
     group.finish();
 }

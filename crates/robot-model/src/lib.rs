@@ -72,6 +72,7 @@ mod dynamics;
 mod error;
 mod paper_arm;
 mod planar_arm;
+pub mod smallest_eigenvalue;
 pub mod symmetric_eigen;
 
 pub use certificate::InertiaCertificate;
