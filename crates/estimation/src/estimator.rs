@@ -9,8 +9,8 @@ use crate::prediction_error::PredictionError;
 use crate::projection::{AdmissibleSet, positive};
 use core::ops::Range;
 use faer::{Col, ColRef, Mat, MatMut, MatRef};
-use selfmotion_model::Dynamics;
 use selfmotion_model::check::{check_col, check_mat, check_shape};
+use selfmotion_model::{Dynamics, dense};
 
 /// Positions of the estimator's state in its flat slice, for `n` joints and
 /// `p` parameters: `[φ̂ (p), R = Γ⁻¹ (p×p, column-major), P (n×p,
@@ -255,8 +255,8 @@ impl Estimator {
             self.prediction.w(),
             self.prediction.z(),
             self.raw_update.as_mut(),
-        );
-        self.gain.apply_gain(self.raw_update.as_mut());
+        )?;
+        self.gain.apply_gain(self.raw_update.as_mut())?;
         self.phi_dot.copy_from(&self.raw_update);
         self.h = self.set.evaluate(s.phi)?;
         let gain = &mut self.gain;
@@ -305,10 +305,18 @@ impl Estimator {
         for (slot, i) in dstate[layout.parameters()].iter_mut().zip(0..layout.p) {
             *slot = self.phi_dot[i];
         }
-        MatMut::from_column_major_slice_mut(&mut dstate[layout.information()], layout.p, layout.p)
-            .copy_from(&self.r_dot);
-        MatMut::from_column_major_slice_mut(&mut dstate[layout.filter()], layout.n, layout.p)
-            .copy_from(&self.p_dot);
+        dense::copy(
+            MatMut::from_column_major_slice_mut(
+                &mut dstate[layout.information()],
+                layout.p,
+                layout.p,
+            ),
+            self.r_dot.as_ref(),
+        )?;
+        dense::copy(
+            MatMut::from_column_major_slice_mut(&mut dstate[layout.filter()], layout.n, layout.p),
+            self.p_dot.as_ref(),
+        )?;
         filtered_torque_rate(
             self.settings.alpha,
             &state[layout.filtered_torque()],
@@ -326,7 +334,7 @@ impl Estimator {
     pub fn solve_inertia_in_place(&mut self, rhs: MatMut<'_, f64>) -> Result<(), EstimationError> {
         self.require_evaluated()?;
         check_shape("rhs", rhs.nrows(), rhs.ncols(), self.layout.n, rhs.ncols())?;
-        self.prediction.factor_mut().solve_in_place(rhs);
+        self.prediction.factor_mut().solve_in_place(rhs)?;
         Ok(())
     }
 

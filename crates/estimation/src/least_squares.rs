@@ -29,6 +29,7 @@ use crate::spd_factor::SpdFactor;
 use faer::linalg::matmul::matmul;
 use faer::reborrow::ReborrowMut;
 use faer::{Accum, ColMut, ColRef, MatMut, MatRef, Par};
+use selfmotion_model::dense;
 
 /// The parameter update law.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -98,7 +99,7 @@ impl Gain {
                 r0[(i, j)] = if i == j { 1.0 } else { 0.0 };
             }
         }
-        self.factor.solve_in_place(r0.rb_mut());
+        self.factor.solve_in_place(r0.rb_mut())?;
         for j in 0..p {
             for i in j + 1..p {
                 let mean = 0.5 * (r0[(i, j)] + r0[(j, i)]);
@@ -122,15 +123,25 @@ impl Gain {
     }
 
     /// Overwrites `x` (p) with `Γ x = R⁻¹ x`, using the last factor of `R`.
-    pub(crate) fn apply_gain(&mut self, x: ColMut<'_, f64>) {
-        self.factor.solve_in_place(x.as_mat_mut());
+    ///
+    /// # Errors
+    /// `x` without p rows.
+    pub(crate) fn apply_gain(&mut self, x: ColMut<'_, f64>) -> Result<(), EstimationError> {
+        Ok(self.factor.solve_in_place(x.as_mat_mut())?)
     }
 }
 
 /// Raw update, eq. (46) before projection: writes `Wᵀ z` (p) into `d`; follow
 /// with [`Gain::apply_gain`] for `d = Γ Wᵀ z`.
-pub(crate) fn regressor_times_error(w: MatRef<'_, f64>, z: ColRef<'_, f64>, d: ColMut<'_, f64>) {
-    matmul(d, Accum::Replace, w.transpose(), z, 1.0, Par::Seq);
+///
+/// # Errors
+/// Sizes that do not match.
+pub(crate) fn regressor_times_error(
+    w: MatRef<'_, f64>,
+    z: ColRef<'_, f64>,
+    d: ColMut<'_, f64>,
+) -> Result<(), EstimationError> {
+    Ok(dense::gemv(d, 0.0, w.transpose(), z, 1.0)?)
 }
 
 /// Information rate, eq. (47), scaled by `weight ∈ [0, 1]` (the projection's

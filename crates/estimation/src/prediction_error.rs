@@ -7,8 +7,8 @@
 
 use crate::EstimationError;
 use crate::spd_factor::SpdFactor;
-use faer::linalg::matmul::matmul;
-use faer::{Accum, Col, ColRef, Mat, MatRef, Par};
+use faer::{Col, ColRef, Mat, MatRef};
+use selfmotion_model::dense;
 
 /// Buffers for eq. (33): the factor of `M̂`, `z` (n) and `W` (n×p).
 #[derive(Debug)]
@@ -48,10 +48,10 @@ impl PredictionError {
                 lambda_min: e.lambda_min,
             })?;
         self.z.copy_from(tau_f);
-        matmul(self.z.as_mut(), Accum::Add, y_f, phi_hat, -1.0, Par::Seq);
-        self.factor.solve_in_place(self.z.as_mat_mut());
-        self.w.copy_from(y_f);
-        self.factor.solve_in_place(self.w.as_mut());
+        dense::gemv(self.z.as_mut(), 1.0, y_f, phi_hat, -1.0)?;
+        self.factor.solve_in_place(self.z.as_mat_mut())?;
+        dense::copy(self.w.as_mut(), y_f)?;
+        self.factor.solve_in_place(self.w.as_mut())?;
         Ok(())
     }
 

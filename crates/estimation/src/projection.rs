@@ -72,14 +72,25 @@ const SYMMETRY_TOLERANCE: f64 = 1e-12;
 /// One block `B_k(φ) = Σᵢ φᵢ A_{k,i}` with its evaluation buffers.
 #[derive(Debug)]
 struct Block {
-    /// The nonzero coefficients `(i, A_{k,i})`: a block usually depends on few
-    /// parameters (one body's ten for a spatial chain), and evaluation costs
-    /// what the nonzeros cost.
-    coefficients: Vec<(usize, Mat<f64>)>,
+    /// The nonzero entries of the coefficient matrices, `(i, r, c, (A_{k,i})_rc)`,
+    /// both triangles: a block depends on few parameters (one body's ten for a
+    /// spatial chain) and each `A_{k,i}` has few nonzeros (a planar arm's have
+    /// one or two), so assembling `B_k` and its gradient costs what the
+    /// nonzeros cost.
+    entries: Vec<Entry>,
     /// `B_k(φ)`, then its inverse.
     value: Mat<f64>,
     /// The Cholesky factor of `B_k(φ)`, then `B_k(φ)⁻²`.
     work: Mat<f64>,
+}
+
+/// One nonzero entry `(A_{k,i})_{row,col} = value` of a block's coefficients.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    parameter: usize,
+    row: usize,
+    col: usize,
+    value: f64,
 }
 
 /// The admissible set `S = {φ : B_k(φ) ≻ 0 ∀k, (Σ_k tr B_k(φ)⁻¹)⁻¹ ≥ μ}` of an
@@ -156,13 +167,24 @@ impl AdmissibleSet {
                     }
                 }
             }
-            let nonzero = coefficients
-                .into_iter()
-                .enumerate()
-                .filter(|(_, a)| (0..dim).any(|j| (0..dim).any(|i| a[(i, j)] != 0.0)))
-                .collect();
+            let mut entries = Vec::new();
+            for (parameter, a) in coefficients.iter().enumerate() {
+                for col in 0..dim {
+                    for row in 0..dim {
+                        let value = a[(row, col)];
+                        if value != 0.0 {
+                            entries.push(Entry {
+                                parameter,
+                                row,
+                                col,
+                                value,
+                            });
+                        }
+                    }
+                }
+            }
             checked.push(Block {
-                coefficients: nonzero,
+                entries,
                 value: Mat::zeros(dim, dim),
                 work: Mat::zeros(dim, dim),
             });
@@ -215,13 +237,8 @@ impl AdmissibleSet {
         let mut trace = 0.0;
         for (k, block) in self.blocks.iter_mut().enumerate() {
             block.value.fill(0.0);
-            for (i, a) in &block.coefficients {
-                let weight = phi[*i];
-                for c in 0..a.ncols() {
-                    for r in 0..a.nrows() {
-                        block.value[(r, c)] += weight * a[(r, c)];
-                    }
-                }
+            for e in &block.entries {
+                block.value[(e.row, e.col)] += phi[e.parameter] * e.value;
             }
             small_spd::invert_in_place(block.value.as_mut(), block.work.as_mut())
                 .map_err(|pivot| EstimationError::BlockNotPositiveDefinite { block: k, pivot })?;
@@ -234,14 +251,8 @@ impl AdmissibleSet {
         let weight = 1.0 / (trace * trace);
         for block in &self.blocks {
             // tr(B⁻¹ A B⁻¹) = ⟨A, B⁻²⟩ for symmetric A.
-            for (i, a) in &block.coefficients {
-                let mut inner = 0.0;
-                for c in 0..a.ncols() {
-                    for r in 0..a.nrows() {
-                        inner += a[(r, c)] * block.work[(r, c)];
-                    }
-                }
-                self.gradient[*i] += weight * inner;
+            for e in &block.entries {
+                self.gradient[e.parameter] += weight * e.value * block.work[(e.row, e.col)];
             }
         }
         Ok(1.0 / trace - self.margin)
@@ -276,7 +287,7 @@ impl AdmissibleSet {
         h: f64,
         mut d: ColMut<'_, f64>,
         mut gamma_gradient: ColMut<'_, f64>,
-        apply_gain: impl FnOnce(ColMut<'_, f64>),
+        apply_gain: impl FnOnce(ColMut<'_, f64>) -> Result<(), EstimationError>,
     ) -> Result<f64, EstimationError> {
         let c = self.boundary_weight(h);
         let grad = self.gradient.as_ref();
@@ -288,7 +299,7 @@ impl AdmissibleSet {
             return Ok(c);
         }
         gamma_gradient.copy_from(grad);
-        apply_gain(gamma_gradient.rb_mut());
+        apply_gain(gamma_gradient.rb_mut())?;
         let curvature = dot(grad, gamma_gradient.rb());
         if curvature.is_nan() || curvature <= 0.0 {
             return Err(EstimationError::OutsideAdmissibleSet { h });

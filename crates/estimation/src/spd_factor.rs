@@ -3,7 +3,10 @@
 use crate::symmetric_eigen::SymmetricEigen;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt;
+use faer::reborrow::ReborrowMut;
 use faer::{Mat, MatMut, MatRef, Par};
+use selfmotion_model::check::check_shape;
+use selfmotion_model::{ModelError, dense};
 
 /// Why a matrix has no Cholesky factor: the first failed pivot and the smallest
 /// eigenvalue (computed only on failure, to name how far from definite it is).
@@ -31,10 +34,11 @@ impl core::fmt::Debug for SpdFactor {
 impl SpdFactor {
     /// Buffers for `dim`×`dim` matrices.
     pub(crate) fn new(dim: usize) -> Self {
-        let req = StackReq::any_of(&[
-            llt::factor::cholesky_in_place_scratch::<f64>(dim, Par::Seq, Default::default()),
-            llt::solve::solve_in_place_scratch::<f64>(dim, dim, Par::Seq),
-        ]);
+        let req = StackReq::any_of(&[llt::factor::cholesky_in_place_scratch::<f64>(
+            dim,
+            Par::Seq,
+            Default::default(),
+        )]);
         Self {
             l: Mat::zeros(dim, dim),
             buf: MemBuffer::new(req),
@@ -73,10 +77,30 @@ impl SpdFactor {
         }
     }
 
-    /// Overwrites `rhs` (dim×k) with `A⁻¹ rhs`, using the last successful factor.
-    pub(crate) fn solve_in_place(&mut self, rhs: MatMut<'_, f64>) {
+    /// Overwrites `rhs` (dim×k) with `A⁻¹ rhs`, using the last successful
+    /// factor. A single column goes through the plain-loop substitutions of
+    /// [`dense`], several through faer's blocked solve: measured by callgrind
+    /// on the 7-link controller step, faer's solve costs 1.3× the
+    /// instructions of the plain loops for one vector at p = 21, and the plain
+    /// loops 2.5× faer's for the 7×21 right-hand side `Y_f`.
+    ///
+    /// # Errors
+    /// A wrong number of rows in `rhs`; a non-finite pivot (input with
+    /// infinities that the factorization let through).
+    pub(crate) fn solve_in_place(&mut self, mut rhs: MatMut<'_, f64>) -> Result<(), ModelError> {
+        if rhs.ncols() == 1 {
+            return dense::cholesky_solve_in_place(self.l.as_ref(), rhs);
+        }
+        check_shape(
+            "right-hand side",
+            rhs.nrows(),
+            rhs.ncols(),
+            self.l.nrows(),
+            rhs.ncols(),
+        )?;
         let stack = MemStack::new(&mut self.buf);
-        llt::solve::solve_in_place(self.l.as_ref(), rhs, Par::Seq, stack);
+        llt::solve::solve_in_place(self.l.as_ref(), rhs.rb_mut(), Par::Seq, stack);
+        Ok(())
     }
 
     /// The lower-triangular factor `L` (its strict upper triangle is unspecified).
