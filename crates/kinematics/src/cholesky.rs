@@ -1,8 +1,8 @@
-//! A small dense Cholesky factorization `A = L Lᵀ` and its solve, for the
-//! m×m Gram matrix `JJᵀ` (m ≤ 6 in practice, where faer's per-call fixed
-//! cost would dominate).
+//! A small dense Cholesky factorization `A = L Lᵀ` for the m×m Gram matrix
+//! `JJᵀ` (m ≤ 6 in practice, where faer's per-call fixed cost would
+//! dominate); its solve is `selfmotion_model::dense::cholesky_solve_in_place`.
 
-use faer::{MatMut, MatRef};
+use faer::MatMut;
 
 /// Overwrites the lower triangle of the symmetric positive definite `a`
 /// (k×k, only its lower triangle is read) with `L`, `A = L Lᵀ`.
@@ -26,28 +26,6 @@ pub(crate) fn factor_in_place(mut a: MatMut<'_, f64>) {
                 s -= a[(i, p)] * a[(j, p)];
             }
             a[(i, j)] = s / pivot;
-        }
-    }
-}
-
-/// Solves `L Lᵀ Y = B` in place (`l` k×k lower triangular from
-/// [`factor_in_place`], `b` k×r, overwritten by `Y`).
-pub(crate) fn solve_in_place(l: MatRef<'_, f64>, mut b: MatMut<'_, f64>) {
-    let k = l.nrows();
-    for c in 0..b.ncols() {
-        for i in 0..k {
-            let mut s = b[(i, c)];
-            for p in 0..i {
-                s -= l[(i, p)] * b[(p, c)];
-            }
-            b[(i, c)] = s / l[(i, i)];
-        }
-        for i in (0..k).rev() {
-            let mut s = b[(i, c)];
-            for p in i + 1..k {
-                s -= l[(p, i)] * b[(p, c)];
-            }
-            b[(i, c)] = s / l[(i, i)];
         }
     }
 }
@@ -87,7 +65,7 @@ mod tests {
                 }
             }
             let mut y = b.clone();
-            solve_in_place(l.as_ref(), y.as_mut());
+            selfmotion_model::dense::cholesky_solve_in_place(l.as_ref(), y.as_mut()).unwrap();
             let residual = &a * &y - &b;
             prop_assert!(residual.norm_max() <= 1e-11 * (1.0 + b.norm_max()) * (1.0 + a.norm_max()) / 0.1);
         }

@@ -5,6 +5,7 @@
 use crate::{KinematicsError, cholesky};
 use faer::{Col, Mat, MatMut, MatRef};
 use selfmotion_model::check::check_mat;
+use selfmotion_model::dense;
 use selfmotion_model::symmetric_eigen::eigen_in_place;
 
 /// Preallocated redundancy resolution for an m×n Jacobian (`n > m ≥ 1`):
@@ -135,7 +136,7 @@ impl Redundancy {
 
         // Singularity test on A = JJᵀ, before anything is overwritten but A.
         product(self.gram.as_mut(), false, J, J.transpose(), 1.0);
-        self.eigen_scratch.copy_from(&self.gram);
+        dense::copy(self.eigen_scratch.as_mut(), self.gram.as_ref())?;
         eigen_in_place(self.eigen_scratch.as_mut(), self.eigenvalues.as_mut(), None)?;
         let lambda_min = self.eigenvalues[0];
         let sigma_min = lambda_min.max(0.0).sqrt();
@@ -143,8 +144,8 @@ impl Redundancy {
             return Err(KinematicsError::Singular { sigma_min, delta });
         }
         self.sigma_min = sigma_min;
-        self.jacobian.copy_from(J);
-        self.jacobian_rate.copy_from(Jdot);
+        dense::copy(self.jacobian.as_mut(), J)?;
+        dense::copy(self.jacobian_rate.as_mut(), Jdot)?;
         cholesky::factor_in_place(self.gram.as_mut());
         let (J, Jdot, L) = (
             self.jacobian.as_ref(),
@@ -153,9 +154,9 @@ impl Redundancy {
         );
 
         // J⁺ = (A⁻¹ J)ᵀ, eq. (5).
-        self.solved.copy_from(J);
-        cholesky::solve_in_place(L, self.solved.as_mut());
-        self.pseudo_inverse.copy_from(self.solved.transpose());
+        dense::copy(self.solved.as_mut(), J)?;
+        dense::cholesky_solve_in_place(L, self.solved.as_mut())?;
+        dense::copy(self.pseudo_inverse.as_mut(), self.solved.transpose())?;
         let pinv = self.pseudo_inverse.as_ref();
 
         // I − J⁺J.
@@ -168,7 +169,7 @@ impl Redundancy {
 
         // E = (I − J⁺J) J̇ᵀ = J̇ᵀ − J⁺ (J J̇ᵀ), n×m.
         product(self.small.as_mut(), false, J, Jdot.transpose(), 1.0);
-        self.projected_rate_t.copy_from(Jdot.transpose());
+        dense::copy(self.projected_rate_t.as_mut(), Jdot.transpose())?;
         product(
             self.projected_rate_t.as_mut(),
             true,
@@ -187,9 +188,9 @@ impl Redundancy {
         }
 
         // d/dt J⁺ = E A⁻¹ − J⁺ (J̇ J⁺).
-        self.solved.copy_from(e.transpose());
-        cholesky::solve_in_place(L, self.solved.as_mut());
-        self.pseudo_inverse_rate.copy_from(self.solved.transpose());
+        dense::copy(self.solved.as_mut(), e.transpose())?;
+        dense::cholesky_solve_in_place(L, self.solved.as_mut())?;
+        dense::copy(self.pseudo_inverse_rate.as_mut(), self.solved.transpose())?;
         product(self.small.as_mut(), false, Jdot, pinv, 1.0);
         product(
             self.pseudo_inverse_rate.as_mut(),
