@@ -2,7 +2,7 @@
 //! laws, sub-task, λ_min(M̂) diagnostic) for the paper's arm (n = 3, m = 2,
 //! joint limits) and a 7-link horizontal arm with tip pose (m = 3, joint limits),
 //! and, to see which part dominates, the estimator's evaluation alone and
-//! the eigenvalues behind the `λ_min(M̂)` diagnostic alone.
+//! the `λ_min(M̂)` diagnostic alone.
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -10,7 +10,7 @@ use faer::{Col, Mat};
 use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits, Reference, SubTask};
 use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings};
 use selfmotion_kinematics::{PlanarTask, PlanarTaskMap, TaskMap};
-use selfmotion_model::symmetric_eigen::SymmetricEigen;
+use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
 use selfmotion_model::{Dynamics, InertiaCertificate, PaperArm, PlanarArm, PlanarLink, Plane};
 use std::hint::black_box;
 
@@ -88,8 +88,8 @@ fn bench_step<D: Dynamics, T: TaskMap, S: SubTask>(
     });
 
     let m_hat = ctl.estimator().estimated_inertia().to_owned();
-    let mut eigen = SymmetricEigen::new(n, false);
-    group.bench_function("part: eigenvalues of M_hat", |b| {
+    let mut eigen = SmallestEigenvalue::new(n);
+    group.bench_function("part: smallest eigenvalue of M_hat", |b| {
         b.iter(|| eigen.compute(black_box(m_hat.as_ref())).unwrap())
     });
     group.finish();

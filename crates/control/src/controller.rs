@@ -1,7 +1,6 @@
 //! The assembled controller: one continuous-time step of eq. (26) with the
 //! estimator of eqs. (31)–(48) and the null-space law (49)–(60).
 
-use crate::linalg::{dot, gemv};
 use crate::null_space::{null_space_auxiliary_error, null_space_error, null_space_input};
 use crate::task_space::{
     auxiliary_error, auxiliary_input, estimation_input, filtered_error, task_input, tracking_errors,
@@ -12,7 +11,8 @@ use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings, StateLa
 use selfmotion_kinematics::{Redundancy, TaskMap};
 use selfmotion_model::Dynamics;
 use selfmotion_model::check::{check_col, check_shape};
-use selfmotion_model::symmetric_eigen::SymmetricEigen;
+use selfmotion_model::dense::gemv;
+use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
 
 /// The desired task-space trajectory at one instant: `x_d`, `ẋ_d`, `ẍ_d`
 /// (m entries each; m, m/s, m/s²), assumed bounded (section 4).
@@ -106,7 +106,7 @@ struct StepBuffers {
     mhat_rate_z: Col<f64>,
     inertia_scratch: Mat<f64>,
     tau: Col<f64>,
-    eigen: SymmetricEigen,
+    eigen: SmallestEigenvalue,
 }
 
 /// The adaptive controller of Tatlicioglu et al. (2009) for any model `D`,
@@ -189,7 +189,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             mhat_rate_z: Col::zeros(n),
             inertia_scratch: Mat::zeros(n, n),
             tau: Col::zeros(n),
-            eigen: SymmetricEigen::new(n, false),
+            eigen: SmallestEigenvalue::new(n),
         };
         Ok(Self {
             model_ws: model.workspace(),
@@ -373,9 +373,9 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             dtheta,
             d.e.as_mut(),
             d.de.as_mut(),
-        );
-        filtered_error(d.e.as_ref(), d.de.as_ref(), g.sigma1, d.r.as_mut());
-        auxiliary_error(d.r.as_ref(), jac, d.z.as_ref(), g.alpha, d.y.as_mut());
+        )?;
+        filtered_error(d.e.as_ref(), d.de.as_ref(), g.sigma1, d.r.as_mut())?;
+        auxiliary_error(d.r.as_ref(), jac, d.z.as_ref(), g.alpha, d.y.as_mut())?;
         auxiliary_input(
             jac,
             jac_rate,
@@ -383,7 +383,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             g.alpha,
             g.sigma2,
             b.u_aux.as_mut(),
-        );
+        )?;
         task_input(
             reference.acceleration,
             d.e.as_ref(),
@@ -394,7 +394,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             g.k_v(),
             g.k_p(),
             b.u1.as_mut(),
-        );
+        )?;
         let phi_rate = est.parameter_rate();
         self.model.inertia(
             &mut self.model_ws,
@@ -408,7 +408,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             b.inertia_scratch.as_ref(),
             d.z.as_ref(),
             1.0,
-        );
+        )?;
         self.model.inertia_rate(
             &mut self.model_ws,
             theta,
@@ -422,14 +422,14 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             b.inertia_scratch.as_ref(),
             d.z.as_ref(),
             1.0,
-        );
+        )?;
         estimation_input(
             est.filtered_regressor(),
             phi_rate,
             b.mhat_rate_z.as_ref(),
             g.alpha,
             b.u2.as_mut(),
-        );
+        )?;
 
         // Sub-task and null space, sections 5–6.
         self.sub_task
@@ -443,14 +443,14 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             b.g_minus_dtheta[i] = sig.g()[i] - dtheta[i];
         }
         let projector = self.redundancy.null_space_projector();
-        null_space_error(projector, b.g_minus_dtheta.as_ref(), d.de_n.as_mut());
+        null_space_error(projector, b.g_minus_dtheta.as_ref(), d.de_n.as_mut())?;
         null_space_auxiliary_error(
             d.de_n.as_ref(),
             projector,
             d.z.as_ref(),
             g.alpha,
             d.p.as_mut(),
-        );
+        )?;
         null_space_input(
             projector,
             self.redundancy.j_phi(),
@@ -462,7 +462,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             g.alpha,
             b.work.as_mut(),
             d.phi_n.as_mut(),
-        );
+        )?;
 
         // Torque, eq. (26): τ = M̂ (J⁺u1 + φ_N) + Y_N φ̂ + u2.
         b.acceleration.copy_from(&d.phi_n);
@@ -472,7 +472,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             self.redundancy.pseudo_inverse(),
             b.u1.as_ref(),
             1.0,
-        );
+        )?;
         b.tau.copy_from(&b.u2);
         gemv(
             b.tau.as_mut(),
@@ -480,8 +480,8 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             est.estimated_inertia(),
             b.acceleration.as_ref(),
             1.0,
-        );
-        gemv(b.tau.as_mut(), 1.0, est.nonlinear_regressor(), phi_hat, 1.0);
+        )?;
+        gemv(b.tau.as_mut(), 1.0, est.nonlinear_regressor(), phi_hat, 1.0)?;
         if let Some(i) = (0..n).find(|&i| !b.tau[i].is_finite()) {
             return Err(ControlError::NonFiniteSignal {
                 what: "torque",
@@ -495,9 +495,8 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             }
         }
 
-        // Smallest eigenvalue of M̂ (diagnostic).
-        b.eigen.compute(est.estimated_inertia())?;
-        d.mhat_min_eig = b.eigen.values()[0];
+        // Smallest eigenvalue of M̂ (diagnostic), without the rest of the spectrum.
+        d.mhat_min_eig = b.eigen.compute(est.estimated_inertia())?;
 
         let filtered = applied.unwrap_or(b.tau.as_ref());
         self.estimator.write_derivative(filtered, state, dstate)?;
@@ -552,7 +551,6 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
 
     /// `‖p‖` of the last step: the quantity that decays as `e^{−k_n t}` (D5).
     pub fn null_space_error_norm(&self) -> f64 {
-        let p = self.diagnostics.p.as_ref();
-        dot(p, p).sqrt()
+        self.diagnostics.p.norm_l2()
     }
 }

@@ -105,7 +105,6 @@ mod controller;
 mod error;
 mod gains;
 mod joint_limits;
-mod linalg;
 mod manipulability;
 pub mod null_space;
 mod sub_task;
