@@ -16,6 +16,10 @@ pub(crate) struct NotPositiveDefinite {
     pub(crate) lambda_min: f64,
 }
 
+/// Largest dimension factored by [`dense::cholesky_in_place`]; faer's blocked
+/// LLT above (39 against 74 ns at 3×3; faer is ahead from about 5×5).
+const SMALL_DIM: usize = 4;
+
 /// The Cholesky factor of a `dim`×`dim` SPD matrix and the scratch to make and use it.
 pub(crate) struct SpdFactor {
     l: Mat<f64>,
@@ -55,16 +59,26 @@ impl SpdFactor {
         what: &'static str,
     ) -> Result<(), NotPositiveDefinite> {
         self.l.copy_from(a);
-        let stack = MemStack::new(&mut self.buf);
-        match llt::factor::cholesky_in_place(
-            self.l.as_mut(),
-            Default::default(),
-            Par::Seq,
-            stack,
-            Default::default(),
-        ) {
-            Ok(_) => Ok(()),
-            Err(llt::factor::LltError::NonPositivePivot { index }) => {
+        let outcome = if self.l.nrows() <= SMALL_DIM {
+            dense::cholesky_in_place(self.l.as_mut()).map_err(|e| match e {
+                ModelError::NotPositiveDefinite { pivot, .. } => pivot,
+                _ => 0,
+            })
+        } else {
+            let stack = MemStack::new(&mut self.buf);
+            llt::factor::cholesky_in_place(
+                self.l.as_mut(),
+                Default::default(),
+                Par::Seq,
+                stack,
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|llt::factor::LltError::NonPositivePivot { index }| index)
+        };
+        match outcome {
+            Ok(()) => Ok(()),
+            Err(index) => {
                 let lambda_min = match self.eigen.compute(a, what) {
                     Ok(()) => self.eigen.min_value(),
                     Err(_) => f64::NAN,

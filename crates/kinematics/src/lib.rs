@@ -49,7 +49,6 @@
 mod chain;
 mod chain_geometry;
 mod chain_pose;
-mod cholesky;
 mod error;
 mod planar;
 mod redundancy;

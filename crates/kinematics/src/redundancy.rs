@@ -2,7 +2,7 @@
 //! derivative, the null-space projector `I − J⁺J`, `J_φ` (eq. 14) and
 //! `d/dt(J⁺J)` (eq. 13), with the singularity test of Remark 2.
 
-use crate::{KinematicsError, cholesky};
+use crate::KinematicsError;
 use faer::{Col, Mat, MatMut, MatRef};
 use selfmotion_model::check::check_mat;
 use selfmotion_model::dense;
@@ -143,10 +143,10 @@ impl Redundancy {
         if sigma_min < delta {
             return Err(KinematicsError::Singular { sigma_min, delta });
         }
+        dense::cholesky_in_place(self.gram.as_mut())?;
         self.sigma_min = sigma_min;
         dense::copy(self.jacobian.as_mut(), J)?;
         dense::copy(self.jacobian_rate.as_mut(), Jdot)?;
-        cholesky::factor_in_place(self.gram.as_mut());
         let (J, Jdot, L) = (
             self.jacobian.as_ref(),
             self.jacobian_rate.as_ref(),

@@ -1,13 +1,14 @@
 //! Small dense kernels for per-step hot paths: copying a matrix, a
-//! matrix-vector product and solving with a Cholesky factor, by plain loops
-//! over contiguous columns.
+//! matrix-vector product, and a Cholesky factorization and its solve, by
+//! plain loops (over contiguous columns where the storage allows).
 //!
 //! faer's general routines carry a fixed cost per call (shape dispatch, SIMD
 //! set-up, stack scratch) of some tens of nanoseconds, which dominates at the
 //! sizes a controller step meets (n ≤ 7 joints, p ≤ ~80 parameters, measured
 //! in the benches of `benches/controller.rs`). These kernels do the same
-//! arithmetic without that cost; faer remains the tool for factorizations and
-//! large products. Both are property-tested against faer.
+//! arithmetic without that cost; faer remains the tool for larger
+//! factorizations and products (the factorization here is the faster one up
+//! to about 4×4 only). Both are property-tested against faer.
 //!
 //! ```
 //! use faer::{mat, Mat, Side};
@@ -56,6 +57,48 @@ pub fn copy(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) -> Result<(), ModelE
     for j in 0..src.ncols() {
         for i in 0..src.nrows() {
             dst[(i, j)] = src[(i, j)];
+        }
+    }
+    Ok(())
+}
+
+/// Overwrites the lower triangle of the symmetric positive definite `a` (k×k,
+/// only its lower triangle is read; the strict upper triangle is left as it
+/// was) with its Cholesky factor `L`, `A = L Lᵀ`, by the row-oriented
+/// (Cholesky–Banachiewicz) recurrence. Measured here: 39 ns at 3×3 against
+/// 74 ns for faer's LLT, whose blocked code wins from about 5×5 on.
+///
+/// Every squared pivot is a diagonal entry of a Schur complement of `A`,
+/// hence `≥ λ_min(A)`; a pivot that is not finite and > 0 means `A` is not
+/// (numerically) positive definite.
+///
+/// # Errors
+/// [`ModelError::Dimension`] for a non-square `a`;
+/// [`ModelError::NotPositiveDefinite`] with the failed pivot (then `a` holds
+/// a partial factor).
+pub fn cholesky_in_place(mut a: MatMut<'_, f64>) -> Result<(), ModelError> {
+    let k = a.nrows();
+    check_shape("Cholesky input", k, a.ncols(), k, k)?;
+    for j in 0..k {
+        let mut pivot = a[(j, j)];
+        for p in 0..j {
+            pivot -= a[(j, p)] * a[(j, p)];
+        }
+        if !(pivot.is_finite() && pivot > 0.0) {
+            return Err(ModelError::NotPositiveDefinite {
+                what: "Cholesky input",
+                pivot: j,
+                value: pivot,
+            });
+        }
+        let pivot = pivot.sqrt();
+        a[(j, j)] = pivot;
+        for i in j + 1..k {
+            let mut s = a[(i, j)];
+            for p in 0..j {
+                s -= a[(i, p)] * a[(j, p)];
+            }
+            a[(i, j)] = s / pivot;
         }
     }
     Ok(())
@@ -168,15 +211,15 @@ pub fn gemv(
         } else if beta != 1.0 {
             o.iter_mut().for_each(|v| *v *= beta);
         }
-        for (j, &xj) in x.iter().enumerate() {
+        for (column, &xj) in a.col_iter().zip(x) {
             let xj = alpha * xj;
-            for (v, &aij) in o.iter_mut().zip(a.col(j).as_slice()) {
+            for (v, &aij) in o.iter_mut().zip(column.as_slice()) {
                 *v += aij * xj;
             }
         }
     } else if let Some(at) = a.transpose().try_as_col_major() {
-        for (i, v) in o.iter_mut().enumerate() {
-            let s: f64 = at.col(i).as_slice().iter().zip(x).map(|(a, b)| a * b).sum();
+        for (v, row) in o.iter_mut().zip(at.col_iter()) {
+            let s: f64 = row.as_slice().iter().zip(x).map(|(a, b)| a * b).sum();
             *v = if beta == 0.0 {
                 alpha * s
             } else {

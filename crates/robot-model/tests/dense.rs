@@ -5,7 +5,7 @@
 use faer::{Col, Mat, Side};
 use proptest::prelude::*;
 use selfmotion_model::ModelError;
-use selfmotion_model::dense::{cholesky_solve_in_place, copy, gemv};
+use selfmotion_model::dense::{cholesky_in_place, cholesky_solve_in_place, copy, gemv};
 
 /// A random SPD k×k matrix (k from 1 to 24) and a k×r right-hand side.
 fn spd_and_rhs() -> impl Strategy<Value = (Mat<f64>, Mat<f64>)> {
@@ -45,6 +45,29 @@ proptest! {
         let mut x_t = b.transpose().to_owned();
         cholesky_solve_in_place(l_t.transpose(), x_t.as_mut().transpose_mut()).unwrap();
         prop_assert_eq!(x_t.transpose().to_owned(), x);
+    }
+
+    /// The factor agrees with faer's LLT entry by entry, and factor + solve
+    /// solve `A X = B`; the strict upper triangle is left alone.
+    #[test]
+    fn cholesky_matches_faer((a, b) in spd_and_rhs()) {
+        let mut l = a.clone();
+        cholesky_in_place(l.as_mut()).unwrap();
+        let reference = a.llt(Side::Lower).unwrap().L().to_owned();
+        let k = a.nrows();
+        for j in 0..k {
+            for i in 0..k {
+                if i >= j {
+                    prop_assert!((l[(i, j)] - reference[(i, j)]).abs() <= 1e-12 * (1.0 + a.norm_max()));
+                } else {
+                    prop_assert_eq!(l[(i, j)], a[(i, j)]);
+                }
+            }
+        }
+        let mut x = b.clone();
+        cholesky_solve_in_place(l.as_ref(), x.as_mut()).unwrap();
+        let residual = (&a * &x - &b).norm_max();
+        prop_assert!(residual <= 1e-11 * (1.0 + b.norm_max()) * (1.0 + a.norm_max()) / 0.1);
     }
 
     /// The upper triangle of the factor is never read.
@@ -158,6 +181,22 @@ fn errors_name_the_argument() {
         );
         assert_eq!(b, before, "rhs unchanged on error");
     }
+    let mut indefinite = Mat::<f64>::identity(3, 3);
+    indefinite[(2, 2)] = -1.0;
+    assert!(matches!(
+        cholesky_in_place(indefinite.as_mut()),
+        Err(ModelError::NotPositiveDefinite { pivot: 2, .. })
+    ));
+    let mut nan = Mat::<f64>::identity(2, 2);
+    nan[(1, 0)] = f64::NAN;
+    assert!(matches!(
+        cholesky_in_place(nan.as_mut()),
+        Err(ModelError::NotPositiveDefinite { pivot: 1, .. })
+    ));
+    assert!(matches!(
+        cholesky_in_place(Mat::<f64>::zeros(2, 3).as_mut()),
+        Err(ModelError::Dimension { .. })
+    ));
     let a = Mat::<f64>::zeros(2, 3);
     let mut out = Col::<f64>::zeros(2);
     assert!(matches!(
@@ -204,6 +243,7 @@ fn kernels_do_not_allocate() {
     let info = allocation_counter::measure(|| {
         cholesky_solve_in_place(l.as_ref(), b.as_mut()).unwrap();
         copy(dst.as_mut(), a.as_ref()).unwrap();
+        cholesky_in_place(dst.as_mut()).unwrap();
         copy(dst.as_mut().transpose_mut(), a.as_ref()).unwrap();
         gemv(out.as_mut(), 0.5, a.as_ref(), x.as_ref(), 2.0).unwrap();
     });
