@@ -20,12 +20,14 @@ pub fn check_col(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(
             cols: 1,
         });
     }
-    // Fast path: one pass that the compiler can vectorize; the index of the
-    // offending entry is searched only on failure.
-    let all_finite = match v.try_as_col_major() {
-        Some(contiguous) => contiguous.as_slice().iter().all(|x| x.is_finite()),
-        None => v.iter().all(|x| x.is_finite()),
+    // Fast path: one branch-free pass (`0·x` is 0 for finite x and NaN for
+    // NaN or ±∞, so the sum is 0 exactly when every entry is finite); the
+    // index of the offending entry is searched only on failure.
+    let probe: f64 = match v.try_as_col_major() {
+        Some(contiguous) => contiguous.as_slice().iter().map(|x| x * 0.0).sum(),
+        None => v.iter().map(|x| x * 0.0).sum(),
     };
+    let all_finite = probe == 0.0;
     if all_finite {
         return Ok(());
     }
