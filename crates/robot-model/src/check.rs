@@ -21,10 +21,22 @@ pub fn check_col(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(
         });
     }
     // Fast path: one branch-free pass (`0·x` is 0 for finite x and NaN for
-    // NaN or ±∞, so the sum is 0 exactly when every entry is finite); the
-    // index of the offending entry is searched only on failure.
+    // NaN or ±∞, so the sum is 0 exactly when every entry is finite), in eight
+    // independent lanes so that the adds vectorize instead of waiting on each
+    // other; the index of the offending entry is searched only on failure.
     let probe: f64 = match v.try_as_col_major() {
-        Some(contiguous) => contiguous.as_slice().iter().map(|x| x * 0.0).sum(),
+        Some(contiguous) => {
+            let slice = contiguous.as_slice();
+            let mut lanes = [0.0_f64; 8];
+            let mut chunks = slice.chunks_exact(8);
+            for chunk in &mut chunks {
+                for (lane, x) in lanes.iter_mut().zip(chunk) {
+                    *lane += x * 0.0;
+                }
+            }
+            let tail: f64 = chunks.remainder().iter().map(|x| x * 0.0).sum();
+            lanes.iter().sum::<f64>() + tail
+        }
         None => v.iter().map(|x| x * 0.0).sum(),
     };
     let all_finite = probe == 0.0;
