@@ -35,7 +35,9 @@ fn panda(c: &mut Criterion) {
         .unwrap()
         + 1e-12;
     let set = AdmissibleSet::new(certificate.clone(), 0.25 * h_true, 0.25 * h_true).unwrap();
-    let estimator_set = AdmissibleSet::new(certificate, 0.25 * h_true, 0.25 * h_true).unwrap();
+    let estimator_set =
+        AdmissibleSet::new(certificate.clone(), 0.25 * h_true, 0.25 * h_true).unwrap();
+    let mut alone = AdmissibleSet::new(certificate, 0.25 * h_true, 0.25 * h_true).unwrap();
     let sub_task = JointLimits::normalized(
         &limits.iter().map(|l| l[0]).collect::<Vec<_>>(),
         &limits.iter().map(|l| l[1]).collect::<Vec<_>>(),
@@ -98,6 +100,10 @@ fn panda(c: &mut Criterion) {
                 )
                 .unwrap()
         })
+    });
+    // The admissible set's constraint h and its gradient (7 blocks of 4×4).
+    g.bench_function("part: AdmissibleSet::evaluate", |b| {
+        b.iter(|| alone.evaluate(black_box(phi_hat0.as_ref())).unwrap())
     });
     g.finish();
 }

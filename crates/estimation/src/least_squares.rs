@@ -149,14 +149,16 @@ pub(crate) fn regressor_times_error(
 /// for the gradient law. The lower triangle comes from one matrix product
 /// (p²n flops, faer's blocked kernel: at p = 77 the entry-by-entry dot products
 /// of length n took a fifth of a controller step) and is mirrored, so that `Ṙ`
-/// is exactly symmetric.
+/// is exactly symmetric. With `weight = 0` (φ̂ on the admissible set's
+/// boundary, `h ≤ 0`) `Ṙ = 0` is written without the product: in the Panda
+/// demo that is most right-hand-side evaluations, 2.2 µs each.
 pub(crate) fn information_rate(
     update: Update,
     w: MatRef<'_, f64>,
     weight: f64,
     mut r_dot: MatMut<'_, f64>,
 ) {
-    if update == Update::Gradient {
+    if update == Update::Gradient || weight == 0.0 {
         r_dot.fill(0.0);
         return;
     }
