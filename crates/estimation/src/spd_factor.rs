@@ -20,6 +20,9 @@ pub(crate) struct NotPositiveDefinite {
 /// LLT above (39 against 74 ns at 3×3; faer is ahead from about 5×5).
 const SMALL_DIM: usize = 4;
 
+/// Largest dimension of a single-vector solve by [`dense::cholesky_solve_in_place`].
+const SMALL_SOLVE_DIM: usize = 32;
+
 /// The Cholesky factor of a `dim`×`dim` SPD matrix and the scratch to make and use it.
 pub(crate) struct SpdFactor {
     l: Mat<f64>,
@@ -92,17 +95,18 @@ impl SpdFactor {
     }
 
     /// Overwrites `rhs` (dim×k) with `A⁻¹ rhs`, using the last successful
-    /// factor. A single column goes through the plain-loop substitutions of
-    /// [`dense`], several through faer's blocked solve: measured by callgrind
-    /// on the 7-link controller step, faer's solve costs 1.3× the
-    /// instructions of the plain loops for one vector at p = 21, and the plain
-    /// loops 2.5× faer's for the 7×21 right-hand side `Y_f`.
+    /// factor. A single column of at most [`SMALL_SOLVE_DIM`] rows goes
+    /// through the plain-loop substitutions of [`dense`], anything else
+    /// through faer's blocked solve. Measured here: for one vector, 411
+    /// against faer's 560 ns at 21 rows, but 1.33 against 1.12 µs at 40 and
+    /// 3.30 against 2.78 µs at 77; for the 7×21 right-hand side `Y_f` the
+    /// plain loops took 2.5× faer's instructions (callgrind, 7-link step).
     ///
     /// # Errors
     /// A wrong number of rows in `rhs`; a non-finite pivot (input with
     /// infinities that the factorization let through).
     pub(crate) fn solve_in_place(&mut self, mut rhs: MatMut<'_, f64>) -> Result<(), ModelError> {
-        if rhs.ncols() == 1 {
+        if rhs.ncols() == 1 && self.l.nrows() <= SMALL_SOLVE_DIM {
             return dense::cholesky_solve_in_place(self.l.as_ref(), rhs);
         }
         check_shape(
