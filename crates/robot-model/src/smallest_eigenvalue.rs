@@ -46,6 +46,7 @@
 
 use crate::ModelError;
 use crate::check::check_shape;
+use crate::symmetric_eigen::{lower_triangle_largest, power_of_two_scale};
 use faer::MatRef;
 
 /// Iteration bound of the safeguarded Laguerre iteration. Bisection alone
@@ -53,10 +54,6 @@ use faer::MatRef;
 /// about 50 halvings, so the bound is never the reason to stop for finite
 /// input.
 pub const MAX_ITERATIONS: usize = 100;
-
-/// Entries whose largest magnitude lies outside `[2⁻⁵⁰⁰, 2⁵⁰⁰]` are rescaled by
-/// an exact power of two first, so that squares neither overflow nor underflow.
-const SAFE_EXPONENT: i32 = 500;
 
 /// Buffers for the smallest eigenvalue of `dim`×`dim` symmetric matrices.
 #[derive(Debug, Clone)]
@@ -119,27 +116,8 @@ impl SmallestEigenvalue {
     /// returns the factor that restores the eigenvalues.
     fn load(&mut self, a: MatRef<'_, f64>) -> Result<f64, ModelError> {
         let k = self.dim();
-        let mut largest = 0.0_f64;
-        for j in 0..k {
-            for i in j..k {
-                let value = a[(i, j)];
-                if !value.is_finite() {
-                    return Err(ModelError::NonFinite {
-                        what: "symmetric matrix",
-                        index: j * k + i,
-                        value,
-                    });
-                }
-                largest = largest.max(value.abs());
-            }
-        }
-        let lo = 2f64.powi(-SAFE_EXPONENT);
-        let (scale, unscale) = if largest == 0.0 || (lo..=1.0 / lo).contains(&largest) {
-            (1.0, 1.0)
-        } else {
-            let exponent = (largest.log2().floor() as i32).clamp(-1000, 1000);
-            (2f64.powi(-exponent), 2f64.powi(exponent))
-        };
+        let largest = lower_triangle_largest(k, |i, j| a[(i, j)])?;
+        let (scale, unscale) = power_of_two_scale(largest).unwrap_or((1.0, 1.0));
         for j in 0..k {
             for i in j..k {
                 let value = a[(i, j)] * scale;

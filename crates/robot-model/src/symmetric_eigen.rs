@@ -213,10 +213,37 @@ fn diagonalize<S: Square, V: Square>(
 /// returns the factor that restores the original eigenvalues.
 fn symmetrize_and_scale<S: Square>(a: &mut S) -> Result<f64, ModelError> {
     let k = a.dim();
-    let mut largest = 0.0f64;
+    let largest = lower_triangle_largest(k, |i, j| a.at(i, j))?;
+    for j in 0..k {
+        for i in j + 1..k {
+            a.put(j, i, a.at(i, j));
+        }
+    }
+    let Some((scale, unscale)) = power_of_two_scale(largest) else {
+        return Ok(1.0);
+    };
+    for j in 0..k {
+        for i in 0..k {
+            a.put(i, j, a.at(i, j) * scale);
+        }
+    }
+    Ok(unscale)
+}
+
+/// The largest magnitude in the lower triangle of a k×k matrix read through
+/// `at(i, j)`.
+///
+/// # Errors
+/// [`ModelError::NonFinite`] for the first NaN or infinity (column-major
+/// index).
+pub(crate) fn lower_triangle_largest(
+    k: usize,
+    at: impl Fn(usize, usize) -> f64,
+) -> Result<f64, ModelError> {
+    let mut largest = 0.0_f64;
     for j in 0..k {
         for i in j..k {
-            let value = a.at(i, j);
+            let value = at(i, j);
             if !value.is_finite() {
                 return Err(ModelError::NonFinite {
                     what: "symmetric matrix",
@@ -225,23 +252,24 @@ fn symmetrize_and_scale<S: Square>(a: &mut S) -> Result<f64, ModelError> {
                 });
             }
             largest = largest.max(value.abs());
-            a.put(j, i, value);
         }
     }
+    Ok(largest)
+}
+
+/// For entries whose largest magnitude lies outside `[2⁻⁵⁰⁰, 2⁵⁰⁰]`, the exact
+/// powers of two `(scale, unscale)` that bring it to `[1, 2)` and restore the
+/// eigenvalues afterwards (so that squares neither overflow nor underflow);
+/// `None` if no rescaling is needed.
+pub(crate) fn power_of_two_scale(largest: f64) -> Option<(f64, f64)> {
     let lo = 2f64.powi(-SAFE_EXPONENT);
     if largest == 0.0 || (lo..=1.0 / lo).contains(&largest) {
-        return Ok(1.0);
+        return None;
     }
     // 2^e ≤ largest < 2^(e+1); scaling by 2^-e is exact (barring underflow of
     // entries ~2^-1000 below the largest, which cannot affect the result).
     let exponent = (largest.log2().floor() as i32).clamp(-1000, 1000);
-    let scale = 2f64.powi(-exponent);
-    for j in 0..k {
-        for i in 0..k {
-            a.put(i, j, a.at(i, j) * scale);
-        }
-    }
-    Ok(2f64.powi(exponent))
+    Some((2f64.powi(-exponent), 2f64.powi(exponent)))
 }
 
 /// One Jacobi rotation `A ← Rᵀ A R` (and `V ← V R`) in the (p, q) plane that
