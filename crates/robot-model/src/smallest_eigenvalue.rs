@@ -25,7 +25,9 @@
 //! lowers the upper end, and a step that would leave the bracket is replaced
 //! by bisection; a step below the tolerance from the right, or one from the
 //! left that would pass `hi` (only rounding can cause that), is replaced by
-//! the test point `hi − 2 ε ‖T‖_∞`. The iteration stops when a step from the
+//! the test point `hi − 2 ε ‖T‖_∞`; and a step from the left more than half
+//! the previous one (Laguerre converges only linearly to a multiple
+//! eigenvalue) is replaced by the bracket's midpoint. The iteration stops when a step from the
 //! left is below `4 ε ‖T‖_∞` or the bracket is that narrow.
 //!
 //! **Accuracy.** The Householder reduction is backward stable and the Sturm
@@ -49,11 +51,11 @@ use crate::check::check_shape;
 use crate::symmetric_eigen::{lower_triangle_largest, power_of_two_scale};
 use faer::MatRef;
 
-/// Iteration bound of the safeguarded Laguerre iteration. Bisection alone
-/// narrows the initial bracket (at most `2‖T‖_∞` wide) to `4 ε ‖T‖_∞` in
-/// about 50 halvings, so the bound is never the reason to stop for finite
-/// input.
-pub const MAX_ITERATIONS: usize = 100;
+/// Iteration bound of the safeguarded Laguerre iteration: twice the roughly
+/// 50 halvings that take the initial bracket (at most `2‖T‖_∞` wide) to the
+/// tolerance `4 ε ‖T‖_∞`, which slow Laguerre progress falls back to; not
+/// reached in the tests (at most 52 iterations, 50×50 with a 25-fold λ_min).
+pub const MAX_ITERATIONS: usize = 200;
 
 /// Buffers for the smallest eigenvalue of `dim`×`dim` symmetric matrices.
 #[derive(Debug, Clone)]
@@ -238,6 +240,12 @@ impl SmallestEigenvalue {
             }
         }
         let mut x = lo;
+        // The previous Laguerre step from the left: near a multiple λ_min
+        // Laguerre converges only linearly (by a factor that tends to 1 as
+        // the dimension grows), which shows as a step more than half the
+        // previous one; the next point is then the bracket's midpoint, so
+        // that slow progress still halves the bracket.
+        let mut last_step = f64::INFINITY;
         for _ in 0..MAX_ITERATIONS {
             // Pivots q, q', q'' and the sums Σ q'/q, Σ (q'/q)², Σ q''/q; one
             // division per pivot (`inv = 1/q` serves the sums and the next
@@ -286,6 +294,10 @@ impl SmallestEigenvalue {
             if count == 0 && step.abs() <= tolerance {
                 return Ok(candidate.clamp(lo, hi));
             }
+            let slow = count == 0 && step.abs() > 0.5 * last_step.abs();
+            if count == 0 {
+                last_step = step;
+            }
             // A step of at most `tolerance`, or one from the left that would
             // pass `hi` (Laguerre from the left never passes λ_min in exact
             // arithmetic, so only rounding can cause it), puts λ_min within
@@ -294,7 +306,7 @@ impl SmallestEigenvalue {
             // leaves the bracket otherwise is replaced by bisection.
             let mid = 0.5 * (lo + hi);
             let near_hi = (hi - 0.5 * tolerance).max(mid);
-            x = if !(candidate.is_finite() && h.is_finite()) || candidate <= lo {
+            x = if slow || !(candidate.is_finite() && h.is_finite()) || candidate <= lo {
                 mid
             } else if step.abs() <= tolerance || (count == 0 && candidate >= hi) {
                 near_hi

@@ -109,6 +109,34 @@ proptest! {
     }
 }
 
+/// A multiple smallest eigenvalue in larger dimensions, where Laguerre alone
+/// converges only linearly: in a scan of such matrices up to 80×80 it needed
+/// up to 125 iterations without the bisection fallback (more than the former
+/// bound of 100), and at most 52 with it. The iteration ends, to full
+/// accuracy.
+#[test]
+fn highly_multiple_smallest_eigenvalue_in_larger_dimensions() {
+    for (k, multiplicity) in [(16, 9), (30, 15), (40, 39), (40, 2), (80, 40)] {
+        let g = Mat::from_fn(k, k, |i, j| ((i * 7 + j * 11 + 3) % 13) as f64 / 13.0 - 0.5);
+        let g = &g + g.transpose();
+        let d: Vec<f64> = (0..k)
+            .map(|i| {
+                if i < multiplicity {
+                    0.5
+                } else {
+                    1.0 + i as f64
+                }
+            })
+            .collect();
+        let a = with_spectrum(&g, &d);
+        let got = smallest(&a);
+        assert!(
+            (got - 0.5).abs() <= 1e-12 * a.norm_l2(),
+            "k = {k}, multiplicity {multiplicity}: {got}"
+        );
+    }
+}
+
 #[test]
 fn known_spectrum_of_the_second_difference_matrix() {
     // Eigenvalues of tridiag(−1, 2, −1) of size k: 2 − 2 cos(jπ/(k+1)).
