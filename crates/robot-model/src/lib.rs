@@ -27,6 +27,12 @@
 //! revolute): a linear matrix inequality in `φ` that keeps `M(θ;φ)` positive
 //! definite for every `θ` (the paper's Remark 4).
 //!
+//! Shared numerical building blocks, used by the upper layers and public for
+//! downstream code: [`check`] (argument checks), [`dense`] (small dense
+//! kernels without faer's per-call cost), [`symmetric_eigen`] (small
+//! symmetric eigen-decompositions) and [`smallest_eigenvalue`] (`λ_min`
+//! alone).
+//!
 //! # Example
 //! Build the paper's arm, evaluate `M` and the regressor, and check eq. (3),
 //! `Y(θ,θ̇,θ̈) φ = M(θ) θ̈ + N(θ,θ̇)`:
