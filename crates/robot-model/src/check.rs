@@ -23,8 +23,12 @@ pub fn check_col(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(
     // Fast path: one branch-free pass (`0·x` is 0 for finite x and NaN for
     // NaN or ±∞, so the sum is 0 exactly when every entry is finite), in eight
     // independent lanes so that the adds vectorize instead of waiting on each
-    // other; the index of the offending entry is searched only on failure.
+    // other (short vectors, the joint states, are summed directly); the
+    // index of the offending entry is searched only on failure.
     let probe: f64 = match v.try_as_col_major() {
+        Some(contiguous) if contiguous.nrows() < 8 => {
+            contiguous.as_slice().iter().map(|x| x * 0.0).sum()
+        }
         Some(contiguous) => {
             let slice = contiguous.as_slice();
             let mut lanes = [0.0_f64; 8];
