@@ -190,54 +190,43 @@ pub fn gemv(
     let (m, n) = (a.nrows(), a.ncols());
     check_shape("gemv x", x.nrows(), 1, n, 1)?;
     check_shape("gemv out", out.nrows(), 1, m, 1)?;
-    let (Some(mut o), Some(x)) = (out.rb_mut().try_as_col_major_mut(), x.try_as_col_major()) else {
-        for i in 0..m {
-            let mut s = 0.0;
-            for j in 0..n {
-                s += a[(i, j)] * x[j];
-            }
-            out[i] = if beta == 0.0 {
-                alpha * s
-            } else {
-                beta * out[i] + alpha * s
-            };
-        }
-        return Ok(());
-    };
-    let (o, x) = (o.rb_mut().as_slice_mut(), x.as_slice());
-    if let Some(a) = a.try_as_col_major() {
+    let blend = |old: f64, s: f64| {
         if beta == 0.0 {
-            o.fill(0.0);
-        } else if beta != 1.0 {
-            o.iter_mut().for_each(|v| *v *= beta);
+            alpha * s
+        } else {
+            beta * old + alpha * s
         }
-        for (column, &xj) in a.col_iter().zip(x) {
-            let xj = alpha * xj;
-            for (v, &aij) in o.iter_mut().zip(column.as_slice()) {
-                *v += aij * xj;
+    };
+    if let (Some(mut o), Some(xs)) = (out.rb_mut().try_as_col_major_mut(), x.try_as_col_major()) {
+        let (o, xs) = (o.rb_mut().as_slice_mut(), xs.as_slice());
+        if let Some(a) = a.try_as_col_major() {
+            if beta == 0.0 {
+                o.fill(0.0);
+            } else if beta != 1.0 {
+                o.iter_mut().for_each(|v| *v *= beta);
             }
-        }
-    } else if let Some(at) = a.transpose().try_as_col_major() {
-        for (v, row) in o.iter_mut().zip(at.col_iter()) {
-            let s: f64 = row.as_slice().iter().zip(x).map(|(a, b)| a * b).sum();
-            *v = if beta == 0.0 {
-                alpha * s
-            } else {
-                beta * *v + alpha * s
-            };
-        }
-    } else {
-        for (i, v) in o.iter_mut().enumerate() {
-            let mut s = 0.0;
-            for (j, &xj) in x.iter().enumerate() {
-                s += a[(i, j)] * xj;
+            for (column, &xj) in a.col_iter().zip(xs) {
+                let xj = alpha * xj;
+                for (v, &aij) in o.iter_mut().zip(column.as_slice()) {
+                    *v += aij * xj;
+                }
             }
-            *v = if beta == 0.0 {
-                alpha * s
-            } else {
-                beta * *v + alpha * s
-            };
+            return Ok(());
         }
+        if let Some(at) = a.transpose().try_as_col_major() {
+            for (v, row) in o.iter_mut().zip(at.col_iter()) {
+                let s: f64 = row.as_slice().iter().zip(xs).map(|(a, b)| a * b).sum();
+                *v = blend(*v, s);
+            }
+            return Ok(());
+        }
+    }
+    for i in 0..m {
+        let mut s = 0.0;
+        for j in 0..n {
+            s += a[(i, j)] * x[j];
+        }
+        out[i] = blend(out[i], s);
     }
     Ok(())
 }
