@@ -352,7 +352,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         self.task
             .jacobian_rate(&mut self.task_ws, theta, dtheta, b.jacobian_rate.as_mut())?;
         self.redundancy
-            .update(b.jacobian.as_ref(), b.jacobian_rate.as_ref(), g.delta)?;
+            .update_projection(b.jacobian.as_ref(), b.jacobian_rate.as_ref(), g.delta)?;
         d.sigma_min = self.redundancy.sigma_min();
 
         self.estimator

@@ -22,6 +22,10 @@ use selfmotion_model::symmetric_eigen::eigen_in_place;
 ///
 /// Before the first successful update the value holds the results for
 /// `J = [I_m 0]`, `J̇ = 0`. A failed update leaves the previous results untouched.
+///
+/// [`Redundancy::update_projection`] skips the two rates that the control law
+/// does not use, `d/dt J⁺` and `d/dt(J⁺J)`; their accessors then return `None`
+/// until the next [`Redundancy::update`].
 #[derive(Debug, Clone)]
 pub struct Redundancy {
     jacobian: Mat<f64>,
@@ -44,6 +48,8 @@ pub struct Redundancy {
     null_space_projector: Mat<f64>,
     j_phi: Mat<f64>,
     projection_rate: Mat<f64>,
+    /// Whether `pseudo_inverse_rate` and `projection_rate` belong to the last update.
+    rates_valid: bool,
 }
 
 impl Redundancy {
@@ -75,6 +81,7 @@ impl Redundancy {
             null_space_projector: Mat::zeros(n, n),
             j_phi: Mat::zeros(n, n),
             projection_rate: Mat::zeros(n, n),
+            rates_valid: false,
         };
         let selector = Mat::from_fn(m, n, |i, j| if i == j { 1.0 } else { 0.0 });
         redundancy.update(selector.as_ref(), Mat::zeros(m, n).as_ref(), 1.0)?;
@@ -94,7 +101,8 @@ impl Redundancy {
     }
 
     /// Recomputes every output from the Jacobian `J` (m×n) and its time
-    /// derivative `J̇` (m×n), refusing a Jacobian with `σ_min(J) < δ`.
+    /// derivative `J̇` (m×n), refusing a Jacobian with `σ_min(J) < δ`: what
+    /// [`Redundancy::update_projection`] computes, then the two rates.
     ///
     /// With `A = JJᵀ = L Lᵀ` (Cholesky, never an explicit inverse):
     /// - `σ_min(J) = sqrt(λ_min(A))` (Jacobi eigenvalues of the m×m `A`),
@@ -122,6 +130,25 @@ impl Redundancy {
     /// [`KinematicsError::Singular`] naming `σ_min(J)` and `δ` when
     /// `σ_min(J) < δ`. On error nothing is changed.
     pub fn update(
+        &mut self,
+        J: MatRef<'_, f64>,
+        Jdot: MatRef<'_, f64>,
+        delta: f64,
+    ) -> Result<(), KinematicsError> {
+        self.update_projection(J, Jdot, delta)?;
+        self.compute_rates();
+        Ok(())
+    }
+
+    /// [`Redundancy::update`] without the two rates `d/dt J⁺` and `d/dt(J⁺J)`:
+    /// `σ_min(J)`, `J⁺`, `I − J⁺J` and `J_φ`, which is what the null-space law
+    /// (54) needs (the controller's call; on the paper arm it saves a fifth
+    /// of the update). The rates' accessors return `None` until the next
+    /// [`Redundancy::update`].
+    ///
+    /// # Errors
+    /// As [`Redundancy::update`]; on error nothing is changed.
+    pub fn update_projection(
         &mut self,
         J: MatRef<'_, f64>,
         Jdot: MatRef<'_, f64>,
@@ -179,26 +206,9 @@ impl Redundancy {
         );
         let e = self.projected_rate_t.as_ref();
 
-        // J_φ = E A⁻¹ J = E J⁺ᵀ, eq. (14); d/dt(J⁺J) = J_φ + J_φᵀ, eq. (13).
+        // J_φ = E A⁻¹ J = E J⁺ᵀ, eq. (14).
         product(self.j_phi.as_mut(), false, e, pinv.transpose(), 1.0);
-        for j in 0..n {
-            for i in 0..n {
-                self.projection_rate[(i, j)] = self.j_phi[(i, j)] + self.j_phi[(j, i)];
-            }
-        }
-
-        // d/dt J⁺ = E A⁻¹ − J⁺ (J̇ J⁺).
-        dense::copy(self.solved.as_mut(), e.transpose())?;
-        dense::cholesky_solve_in_place(L, self.solved.as_mut())?;
-        dense::copy(self.pseudo_inverse_rate.as_mut(), self.solved.transpose())?;
-        product(self.small.as_mut(), false, Jdot, pinv, 1.0);
-        product(
-            self.pseudo_inverse_rate.as_mut(),
-            true,
-            pinv,
-            self.small.as_ref(),
-            -1.0,
-        );
+        self.rates_valid = false;
         Ok(())
     }
 
@@ -227,10 +237,10 @@ impl Redundancy {
     }
 
     /// The time derivative `d/dt J⁺ = (I − J⁺J) J̇ᵀ (JJᵀ)⁻¹ − J⁺ J̇ J⁺` (n×m),
-    /// the `J̇⁺` of eq. (14).
+    /// the `J̇⁺` of eq. (14); `None` after [`Redundancy::update_projection`].
     #[must_use]
-    pub fn pseudo_inverse_rate(&self) -> MatRef<'_, f64> {
-        self.pseudo_inverse_rate.as_ref()
+    pub fn pseudo_inverse_rate(&self) -> Option<MatRef<'_, f64>> {
+        self.rates_valid.then(|| self.pseudo_inverse_rate.as_ref())
     }
 
     /// The null-space projector `I_n − J⁺J` (n×n), symmetric and idempotent
@@ -247,10 +257,42 @@ impl Redundancy {
         self.j_phi.as_ref()
     }
 
-    /// The time derivative `d/dt(J⁺J) = J_φ + J⁺J̇(I − J⁺J)`, eq. (13) (n×n, 1/s).
+    /// The time derivative `d/dt(J⁺J) = J_φ + J⁺J̇(I − J⁺J)`, eq. (13) (n×n,
+    /// 1/s); `None` after [`Redundancy::update_projection`].
     #[must_use]
-    pub fn projection_rate(&self) -> MatRef<'_, f64> {
-        self.projection_rate.as_ref()
+    pub fn projection_rate(&self) -> Option<MatRef<'_, f64>> {
+        self.rates_valid.then(|| self.projection_rate.as_ref())
+    }
+
+    /// `d/dt(J⁺J) = J_φ + J_φᵀ` and `d/dt J⁺ = E A⁻¹ − J⁺ (J̇ J⁺)` from the
+    /// last update's `J⁺`, `J̇`, `J_φ` and `E = (I − J⁺J) J̇ᵀ` (derivations in
+    /// [`Redundancy::update`]). `A⁻¹ = (JJᵀ)⁻¹` is formed as `J⁺ᵀJ⁺` (m×m,
+    /// from `J⁺ = JᵀA⁻¹`; O(nm²), no solve), so nothing here can fail.
+    fn compute_rates(&mut self) {
+        let n = self.dof();
+        for j in 0..n {
+            for i in 0..n {
+                self.projection_rate[(i, j)] = self.j_phi[(i, j)] + self.j_phi[(j, i)];
+            }
+        }
+        let pinv = self.pseudo_inverse.as_ref();
+        product(self.small.as_mut(), false, pinv.transpose(), pinv, 1.0);
+        product(
+            self.pseudo_inverse_rate.as_mut(),
+            false,
+            self.projected_rate_t.as_ref(),
+            self.small.as_ref(),
+            1.0,
+        );
+        product(self.small.as_mut(), false, self.jacobian_rate.as_ref(), pinv, 1.0);
+        product(
+            self.pseudo_inverse_rate.as_mut(),
+            true,
+            pinv,
+            self.small.as_ref(),
+            -1.0,
+        );
+        self.rates_valid = true;
     }
 }
 

@@ -244,3 +244,44 @@ fn fresh_redundancy_holds_a_coordinate_selector() {
     assert_eq!(r.j_phi().to_owned(), Mat::zeros(4, 4));
     assert_eq!(r.sigma_min(), 1.0);
 }
+
+/// `update_projection` gives bit-for-bit the projection outputs of `update`
+/// and no rates; the rates come back with the next full `update`, and a
+/// refused (singular) update in between leaves the rates' availability as it was.
+#[test]
+fn update_projection_skips_only_the_rates() {
+    let map = paper_arm();
+    let theta = Col::from_fn(3, |i| 0.5 + 0.4 * i as f64);
+    let rate = Col::from_fn(3, |i| 0.2 - 0.3 * i as f64);
+    let (J, Jdot) = (jacobian(&map, &theta), jacobian_rate(&map, &theta, &rate));
+    let mut full = Redundancy::new(3, 2).unwrap();
+    full.update(J.as_ref(), Jdot.as_ref(), 1e-3).unwrap();
+    let mut partial = Redundancy::new(3, 2).unwrap();
+    partial
+        .update_projection(J.as_ref(), Jdot.as_ref(), 1e-3)
+        .unwrap();
+    assert_eq!(partial.pseudo_inverse(), full.pseudo_inverse());
+    assert_eq!(partial.null_space_projector(), full.null_space_projector());
+    assert_eq!(partial.j_phi(), full.j_phi());
+    assert_eq!(partial.sigma_min(), full.sigma_min());
+    assert!(partial.pseudo_inverse_rate().is_none());
+    assert!(partial.projection_rate().is_none());
+
+    let stretched = Col::<f64>::zeros(3);
+    let singular = |r: &mut Redundancy| {
+        r.update(
+            jacobian(&map, &stretched).as_ref(),
+            jacobian_rate(&map, &stretched, &rate).as_ref(),
+            1e-3,
+        )
+        .is_err()
+    };
+    assert!(singular(&mut partial));
+    assert!(partial.pseudo_inverse_rate().is_none());
+    assert!(singular(&mut full));
+    assert!(full.pseudo_inverse_rate().is_some());
+
+    partial.update(J.as_ref(), Jdot.as_ref(), 1e-3).unwrap();
+    assert_eq!(partial.pseudo_inverse_rate(), full.pseudo_inverse_rate());
+    assert_eq!(partial.projection_rate(), full.projection_rate());
+}

@@ -85,7 +85,7 @@ proptest! {
         });
         if let Some(e) = failure { return Err(e); }
         let scale = r.pseudo_inverse().norm_l2() * w * (1.0 + kappa);
-        close("d/dt J+ vs FD of J+", r.pseudo_inverse_rate(), fd.as_ref(), 1e-7 * scale)?;
+        close("d/dt J+ vs FD of J+", r.pseudo_inverse_rate().unwrap(), fd.as_ref(), 1e-7 * scale)?;
     }
 
     /// Eq. (13): `d/dt(J⁺J)` is the derivative of `J⁺J(θ + t θ̇)` at `t = 0`.
@@ -100,6 +100,6 @@ proptest! {
             Err(e) => { failure = Some(e); Mat::zeros(case.map.dof(), case.map.dof()) }
         });
         if let Some(e) = failure { return Err(e); }
-        close("d/dt(J+J) vs FD of J+J", r.projection_rate(), fd.as_ref(), 1e-7 * w * (1.0 + kappa))?;
+        close("d/dt(J+J) vs FD of J+J", r.projection_rate().unwrap(), fd.as_ref(), 1e-7 * w * (1.0 + kappa))?;
     }
 }

@@ -102,7 +102,7 @@ proptest! {
     fn eq13_projection_rate_printed_form(case in case()) {
         let r = resolved(&case)?;
         let printed = r.j_phi() + r.pseudo_inverse() * r.jacobian_rate() * r.null_space_projector();
-        close("d/dt(J+J) = J_phi + J+ Jdot P", r.projection_rate(), printed.as_ref(), rate_tol(&r))?;
+        close("d/dt(J+J) = J_phi + J+ Jdot P", r.projection_rate().unwrap(), printed.as_ref(), rate_tol(&r))?;
     }
 
     /// Eq. (14) as an identity: `J_φ = J̇⁺ J + J⁺ J̇ J⁺ J`, the definition
@@ -111,7 +111,7 @@ proptest! {
     fn eq14_j_phi_definition(case in case()) {
         let r = resolved(&case)?;
         let (J, Jp) = (r.jacobian(), r.pseudo_inverse());
-        let definition = r.pseudo_inverse_rate() * J + Jp * r.jacobian_rate() * Jp * J;
+        let definition = r.pseudo_inverse_rate().unwrap() * J + Jp * r.jacobian_rate() * Jp * J;
         close("J_phi definition", r.j_phi(), definition.as_ref(), rate_tol(&r))?;
     }
 
@@ -162,6 +162,6 @@ proptest! {
         let P = identity(r.dof()) - &Jp * J;
         let first = (&P * llt.solve(Jdot).transpose()).to_owned();
         let closed = first - &Jp * Jdot * &Jp;
-        close("d/dt J+ closed form", r.pseudo_inverse_rate(), closed.as_ref(), rate_tol(&r) * Jp.norm_l2())?;
+        close("d/dt J+ closed form", r.pseudo_inverse_rate().unwrap(), closed.as_ref(), rate_tol(&r) * Jp.norm_l2())?;
     }
 }
