@@ -351,8 +351,11 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             .jacobian(&mut self.task_ws, theta, b.jacobian.as_mut())?;
         self.task
             .jacobian_rate(&mut self.task_ws, theta, dtheta, b.jacobian_rate.as_mut())?;
-        self.redundancy
-            .update_projection(b.jacobian.as_ref(), b.jacobian_rate.as_ref(), g.delta)?;
+        self.redundancy.update_projection(
+            b.jacobian.as_ref(),
+            b.jacobian_rate.as_ref(),
+            g.delta,
+        )?;
         d.sigma_min = self.redundancy.sigma_min();
 
         self.estimator

@@ -17,8 +17,10 @@ pub(crate) struct NotPositiveDefinite {
 }
 
 /// Largest dimension factored by [`dense::cholesky_in_place`]; faer's blocked
-/// LLT above (39 against 74 ns at 3×3; faer is ahead from about 5×5).
-const SMALL_DIM: usize = 4;
+/// LLT above. Measured here (best of 7 × 20k): 38 against 64 ns at 3×3, 165
+/// against 184–259 ns at 9×9, 0.87–1.19 against 1.06–1.17 µs at 21×21, and
+/// faer ahead from about 32×32 (2.2 against 1.7–1.9 µs).
+const SMALL_DIM: usize = 24;
 
 /// Largest dimension of a single-vector solve by [`dense::cholesky_solve_in_place`].
 const SMALL_SOLVE_DIM: usize = 32;

@@ -284,7 +284,13 @@ impl Redundancy {
             self.small.as_ref(),
             1.0,
         );
-        product(self.small.as_mut(), false, self.jacobian_rate.as_ref(), pinv, 1.0);
+        product(
+            self.small.as_mut(),
+            false,
+            self.jacobian_rate.as_ref(),
+            pinv,
+            1.0,
+        );
         product(
             self.pseudo_inverse_rate.as_mut(),
             true,

@@ -64,9 +64,12 @@ pub fn copy(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) -> Result<(), ModelE
 
 /// Overwrites the lower triangle of the symmetric positive definite `a` (k×k,
 /// only its lower triangle is read; the strict upper triangle is left as it
-/// was) with its Cholesky factor `L`, `A = L Lᵀ`, by the row-oriented
-/// (Cholesky–Banachiewicz) recurrence. Measured here: 39 ns at 3×3 against
-/// 74 ns for faer's LLT, whose blocked code wins from about 5×5 on.
+/// was) with its Cholesky factor `L`, `A = L Lᵀ`: column by column over
+/// contiguous slices for column-major storage, else by the row-oriented
+/// (Cholesky–Banachiewicz) recurrence; both do the same operations in the
+/// same order, so they give the same bits. Measured here against faer's
+/// blocked LLT: 38 against 64 ns at 3×3, 0.87–1.19 against 1.06–1.17 µs at
+/// 21×21; faer is ahead from about 32×32.
 ///
 /// Every squared pivot is a diagonal entry of a Schur complement of `A`,
 /// hence `≥ λ_min(A)`; a pivot that is not finite and > 0 means `A` is not
@@ -79,19 +82,15 @@ pub fn copy(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) -> Result<(), ModelE
 pub fn cholesky_in_place(mut a: MatMut<'_, f64>) -> Result<(), ModelError> {
     let k = a.nrows();
     check_shape("Cholesky input", k, a.ncols(), k, k)?;
+    if let Some(a) = a.rb_mut().try_as_col_major_mut() {
+        return cholesky_columns(a);
+    }
     for j in 0..k {
         let mut pivot = a[(j, j)];
         for p in 0..j {
             pivot -= a[(j, p)] * a[(j, p)];
         }
-        if !(pivot.is_finite() && pivot > 0.0) {
-            return Err(ModelError::NotPositiveDefinite {
-                what: "Cholesky input",
-                pivot: j,
-                value: pivot,
-            });
-        }
-        let pivot = pivot.sqrt();
+        let pivot = checked_pivot(j, pivot)?;
         a[(j, j)] = pivot;
         for i in j + 1..k {
             let mut s = a[(i, j)];
@@ -99,6 +98,47 @@ pub fn cholesky_in_place(mut a: MatMut<'_, f64>) -> Result<(), ModelError> {
                 s -= a[(i, p)] * a[(j, p)];
             }
             a[(i, j)] = s / pivot;
+        }
+    }
+    Ok(())
+}
+
+/// The square root of a Cholesky pivot (a Schur-complement diagonal entry),
+/// or the error naming it unless it is finite and > 0.
+fn checked_pivot(j: usize, pivot: f64) -> Result<f64, ModelError> {
+    if pivot.is_finite() && pivot > 0.0 {
+        Ok(pivot.sqrt())
+    } else {
+        Err(ModelError::NotPositiveDefinite {
+            what: "Cholesky input",
+            pivot: j,
+            value: pivot,
+        })
+    }
+}
+
+/// [`cholesky_in_place`] on column-major storage, column by column
+/// (left-looking): column `j` of `L` is column `j` of `A` minus the axpys
+/// `L[j,p] · L[j.., p]` of the finished columns `p < j`, each over contiguous
+/// slices, then scaled by its pivot.
+fn cholesky_columns(
+    mut a: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
+) -> Result<(), ModelError> {
+    let k = a.nrows();
+    for j in 0..k {
+        let (done, mut rest) = a.rb_mut().split_at_col_mut(j);
+        let column = &mut rest.rb_mut().col_mut(0).as_slice_mut()[j..];
+        for p in 0..j {
+            let finished = &done.as_ref().col(p).as_slice()[j..];
+            let ljp = finished[0];
+            for (c, l) in column.iter_mut().zip(finished) {
+                *c -= ljp * l;
+            }
+        }
+        let pivot = checked_pivot(j, column[0])?;
+        column[0] = pivot;
+        for c in &mut column[1..] {
+            *c /= pivot;
         }
     }
     Ok(())

@@ -48,7 +48,9 @@ proptest! {
     }
 
     /// The factor agrees with faer's LLT entry by entry, and factor + solve
-    /// solve `A X = B`; the strict upper triangle is left alone.
+    /// solve `A X = B`; the strict upper triangle is left alone. The strided
+    /// path (`A` held transposed: the row-oriented recurrence) gives the
+    /// column path's bits: both subtract the same products in the same order.
     #[test]
     fn cholesky_matches_faer((a, b) in spd_and_rhs()) {
         let mut l = a.clone();
@@ -68,6 +70,10 @@ proptest! {
         cholesky_solve_in_place(l.as_ref(), x.as_mut()).unwrap();
         let residual = (&a * &x - &b).norm_max();
         prop_assert!(residual <= 1e-11 * (1.0 + b.norm_max()) * (1.0 + a.norm_max()) / 0.1);
+
+        let mut l_t = a.transpose().to_owned();
+        cholesky_in_place(l_t.as_mut().transpose_mut()).unwrap();
+        prop_assert_eq!(l_t.transpose().to_owned(), l);
     }
 
     /// The upper triangle of the factor is never read.
