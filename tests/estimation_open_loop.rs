@@ -128,7 +128,7 @@ fn evaluate_at(sys: &mut OpenLoop, y: &[f64]) {
     sys.est
         .evaluate(
             &PaperArm,
-            &mut (),
+            &mut PaperArm.workspace(),
             ColRef::from_slice(&y[0..3]),
             ColRef::from_slice(&y[3..6]),
             &y[6..6 + d],
@@ -312,7 +312,12 @@ fn projection_keeps_estimate_in_s_under_inconsistent_data() {
                 let angle = |k: usize| k as f64 / grid as f64 * std::f64::consts::TAU;
                 let theta = Col::from_fn(3, |i| [0.0, angle(a), angle(b)][i]);
                 PaperArm
-                    .inertia(&mut (), theta.as_ref(), phi_hat, m.as_mut())
+                    .inertia(
+                        &mut PaperArm.workspace(),
+                        theta.as_ref(),
+                        phi_hat,
+                        m.as_mut(),
+                    )
                     .unwrap();
                 worst_ratio = worst_ratio.min(lambda_min(m.as_ref()) / (scale * lam_k0));
             }

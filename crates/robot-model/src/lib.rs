@@ -85,5 +85,5 @@ pub use certificate::InertiaCertificate;
 pub use chain::{ChainDynamics, ChainWorkspace, Friction};
 pub use dynamics::Dynamics;
 pub use error::ModelError;
-pub use paper_arm::PaperArm;
+pub use paper_arm::{PaperArm, PaperArmWorkspace};
 pub use planar_arm::{PlanarArm, PlanarArmWorkspace, PlanarLink, Plane};

@@ -22,6 +22,7 @@ pub struct PaperArm;
 type Mat3 = [[f64; 3]; 3];
 
 /// Sines and cosines of eq. (68): `c2 = cos θ2`, `c3`, `c23 = cos(θ2 + θ3)`, …
+#[derive(Debug, Clone, Copy, Default)]
 struct Trig {
     c2: f64,
     c3: f64,
@@ -32,7 +33,7 @@ struct Trig {
 }
 
 impl Trig {
-    fn new(theta: ColRef<'_, f64>) -> Self {
+    fn new(theta: [f64; 3]) -> Self {
         let (s2, c2) = theta[1].sin_cos();
         let (s3, c3) = theta[2].sin_cos();
         let (s23, c23) = (theta[1] + theta[2]).sin_cos();
@@ -321,9 +322,33 @@ fn parameters(phi: ColRef<'_, f64>) -> Result<[f64; PaperArm::NUM_PARAMETERS], M
     Ok(params(phi))
 }
 
+/// Scratch of a [`PaperArm`]: the sines and cosines of the last `θ`, reused
+/// while the same `θ` (bit for bit) comes back. A controller step evaluates
+/// the model six times at one `θ` (three regressors, `M̂`, `M(θ; φ̂̇)`, `Ṁ`),
+/// and the 18 sine-cosine pairs were a tenth of the paper arm's step.
+#[derive(Debug, Clone, Default)]
+pub struct PaperArmWorkspace {
+    /// `θ` of `trig`, as bits; `None` before the first evaluation.
+    theta: Option<[u64; 3]>,
+    trig: Trig,
+}
+
+impl PaperArmWorkspace {
+    /// The trigonometric terms at `θ`, computed unless they are those of the last call.
+    fn trig(&mut self, theta: ColRef<'_, f64>) -> Result<Trig, ModelError> {
+        let theta = joint("theta", theta)?;
+        let bits = theta.map(f64::to_bits);
+        if self.theta != Some(bits) {
+            self.trig = Trig::new(theta);
+            self.theta = Some(bits);
+        }
+        Ok(self.trig)
+    }
+}
+
 impl Dynamics for PaperArm {
-    /// No scratch memory is needed: everything lives on the stack.
-    type Workspace = ();
+    /// Caches the trigonometric terms of the last `θ` (no heap memory).
+    type Workspace = PaperArmWorkspace;
 
     fn dof(&self) -> usize {
         3
@@ -333,20 +358,21 @@ impl Dynamics for PaperArm {
         Self::NUM_PARAMETERS
     }
 
-    fn workspace(&self) {}
+    fn workspace(&self) -> PaperArmWorkspace {
+        PaperArmWorkspace::default()
+    }
 
     /// `∂(M(θ;φ) v)/∂φ` in closed form from eq. (68) (E1 corrected).
     fn inertia_regressor(
         &self,
-        _ws: &mut (),
+        ws: &mut PaperArmWorkspace,
         theta: ColRef<'_, f64>,
         v: ColRef<'_, f64>,
         out: MatMut<'_, f64>,
     ) -> Result<(), ModelError> {
-        joint("theta", theta)?;
+        let t = ws.trig(theta)?;
         let v = joint("v", v)?;
         check_out("regressor output", &out, Self::NUM_PARAMETERS)?;
-        let t = Trig::new(theta);
         inertia_regressor_of(1.0, t.c2, t.c23, t.c3, v, out);
         Ok(())
     }
@@ -354,32 +380,31 @@ impl Dynamics for PaperArm {
     /// `∂(V_m(θ,θ̇;φ) θ̇ + F_d θ̇)/∂φ` in closed form from eq. (68).
     fn nonlinear_regressor(
         &self,
-        _ws: &mut (),
+        ws: &mut PaperArmWorkspace,
         theta: ColRef<'_, f64>,
         dtheta: ColRef<'_, f64>,
         out: MatMut<'_, f64>,
     ) -> Result<(), ModelError> {
-        joint("theta", theta)?;
+        let t = ws.trig(theta)?;
         let dq = joint("dtheta", dtheta)?;
         check_out("regressor output", &out, Self::NUM_PARAMETERS)?;
-        nonlinear_regressor_of(&Trig::new(theta), dq, out);
+        nonlinear_regressor_of(&t, dq, out);
         Ok(())
     }
 
     /// `∂(Ṁ(θ,θ̇;φ) v)/∂φ` in closed form from eq. (68) (E1 corrected).
     fn inertia_rate_regressor(
         &self,
-        _ws: &mut (),
+        ws: &mut PaperArmWorkspace,
         theta: ColRef<'_, f64>,
         dtheta: ColRef<'_, f64>,
         v: ColRef<'_, f64>,
         out: MatMut<'_, f64>,
     ) -> Result<(), ModelError> {
-        joint("theta", theta)?;
+        let t = ws.trig(theta)?;
         let dq = joint("dtheta", dtheta)?;
         let v = joint("v", v)?;
         check_out("regressor output", &out, Self::NUM_PARAMETERS)?;
-        let t = Trig::new(theta);
         let (one, c2, c23, c3) = inertia_rate_factors(&t, dq);
         inertia_regressor_of(one, c2, c23, c3, v, out);
         Ok(())
@@ -387,31 +412,31 @@ impl Dynamics for PaperArm {
 
     fn inertia(
         &self,
-        _ws: &mut (),
+        ws: &mut PaperArmWorkspace,
         theta: ColRef<'_, f64>,
         phi: ColRef<'_, f64>,
         out: MatMut<'_, f64>,
     ) -> Result<(), ModelError> {
-        joint("theta", theta)?;
+        let t = ws.trig(theta)?;
         let phi = parameters(phi)?;
         check_out("matrix output", &out, 3)?;
-        write_mat(&inertia_of(&phi, &Trig::new(theta)), out);
+        write_mat(&inertia_of(&phi, &t), out);
         Ok(())
     }
 
     fn nonlinear(
         &self,
-        _ws: &mut (),
+        ws: &mut PaperArmWorkspace,
         theta: ColRef<'_, f64>,
         dtheta: ColRef<'_, f64>,
         phi: ColRef<'_, f64>,
         mut out: ColMut<'_, f64>,
     ) -> Result<(), ModelError> {
-        joint("theta", theta)?;
+        let t = ws.trig(theta)?;
         let dq = joint("dtheta", dtheta)?;
         let phi = parameters(phi)?;
         check_shape("vector output", out.nrows(), 1, 3, 1)?;
-        let n = nonlinear_of(&phi, &Trig::new(theta), dq);
+        let n = nonlinear_of(&phi, &t, dq);
         for i in 0..3 {
             out[i] = n[i];
         }
@@ -420,17 +445,17 @@ impl Dynamics for PaperArm {
 
     fn inertia_rate(
         &self,
-        _ws: &mut (),
+        ws: &mut PaperArmWorkspace,
         theta: ColRef<'_, f64>,
         dtheta: ColRef<'_, f64>,
         phi: ColRef<'_, f64>,
         out: MatMut<'_, f64>,
     ) -> Result<(), ModelError> {
-        joint("theta", theta)?;
+        let t = ws.trig(theta)?;
         let dq = joint("dtheta", dtheta)?;
         let phi = parameters(phi)?;
         check_out("matrix output", &out, 3)?;
-        write_mat(&inertia_rate_of(&phi, &Trig::new(theta), dq), out);
+        write_mat(&inertia_rate_of(&phi, &t, dq), out);
         Ok(())
     }
 }

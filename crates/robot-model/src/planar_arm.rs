@@ -80,9 +80,14 @@ pub struct PlanarArm {
 }
 
 /// Scratch memory of a [`PlanarArm`]: absolute angles, their cosines and
-/// sines, absolute rates and an n×n matrix.
+/// sines, absolute rates and an n×n matrix. The cosines and sines of the last
+/// `θ` are reused while the same `θ` (bit for bit) comes back: a controller
+/// step evaluates the model six times at one `θ`.
 #[derive(Debug, Clone)]
 pub struct PlanarArmWorkspace {
+    /// `θ` of `cos_q` and `sin_q`, as bits, once `cached`.
+    theta: Vec<u64>,
+    cached: bool,
     cos_q: Vec<f64>,
     sin_q: Vec<f64>,
     omega: Vec<f64>,
@@ -319,11 +324,17 @@ impl PlanarArm {
 }
 
 impl PlanarArmWorkspace {
-    /// Stores `q = Tθ` (as cos, sin) and, if given, `ω = Tθ̇`.
+    /// Stores `q = Tθ` (as cos, sin; kept if `θ` is the last one) and, if
+    /// given, `ω = Tθ̇`.
     fn load(&mut self, theta: ColRef<'_, f64>, dtheta: Option<ColRef<'_, f64>>) {
-        prefix_sum(theta, &mut self.u);
-        for (j, q) in self.u.iter().enumerate() {
-            (self.sin_q[j], self.cos_q[j]) = q.sin_cos();
+        let n = self.theta.len();
+        if !(self.cached && (0..n).all(|j| self.theta[j] == theta[j].to_bits())) {
+            prefix_sum(theta, &mut self.u);
+            for (j, q) in self.u.iter().enumerate() {
+                (self.sin_q[j], self.cos_q[j]) = q.sin_cos();
+                self.theta[j] = theta[j].to_bits();
+            }
+            self.cached = true;
         }
         if let Some(dtheta) = dtheta {
             prefix_sum(dtheta, &mut self.omega);
@@ -377,6 +388,8 @@ impl Dynamics for PlanarArm {
     fn workspace(&self) -> PlanarArmWorkspace {
         let n = self.dof();
         PlanarArmWorkspace {
+            theta: vec![0; n],
+            cached: false,
             cos_q: vec![0.0; n],
             sin_q: vec![0.0; n],
             omega: vec![0.0; n],

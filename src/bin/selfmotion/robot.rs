@@ -172,7 +172,7 @@ impl InverseDynamics for PaperArm {
     /// `Y = Y_M(θ,θ̈) + Y_N(θ,θ̇)`: the arm has no separate full regressor.
     fn full_regressor(
         &self,
-        ws: &mut (),
+        ws: &mut Self::Workspace,
         state: &JointState,
         mut out: MatMut<'_, f64>,
     ) -> Result<(), ModelError> {
@@ -197,7 +197,7 @@ impl InverseDynamics for PaperArm {
     /// `τ = M θ̈ + N` from the closed form of eq. (68).
     fn torque(
         &self,
-        ws: &mut (),
+        ws: &mut Self::Workspace,
         state: &JointState,
         phi: ColRef<'_, f64>,
         mut out: ColMut<'_, f64>,
