@@ -42,9 +42,14 @@ pub struct PlanarTaskMap {
 }
 
 /// Scratch memory of a [`PlanarTaskMap`]: cosines, sines and cumulative
-/// direction sums per link.
+/// direction sums per link. The cosines and sines of the last `θ` are reused
+/// while the same `θ` (bit for bit) comes back: a controller step evaluates
+/// `x`, `J` and `J̇` at one `θ`.
 #[derive(Debug, Clone)]
 pub struct PlanarWorkspace {
+    /// `θ` of `cos` and `sin`, as bits, once `cached`.
+    theta: Vec<u64>,
+    cached: bool,
     cos: Vec<f64>,
     sin: Vec<f64>,
     u_sum: Vec<f64>,
@@ -94,13 +99,20 @@ impl PlanarTaskMap {
         self.task
     }
 
-    /// Fills `ws.cos`, `ws.sin` with `cos αₖ`, `sin αₖ` of the cumulative angles.
+    /// Fills `ws.cos`, `ws.sin` with `cos αₖ`, `sin αₖ` of the cumulative
+    /// angles, unless they hold those of this `θ` already.
     fn cumulative_angles(&self, ws: &mut PlanarWorkspace, theta: ColRef<'_, f64>) {
+        let n = self.lengths.len();
+        if ws.cached && (0..n).all(|k| ws.theta[k] == theta[k].to_bits()) {
+            return;
+        }
         let mut alpha = 0.0;
-        for k in 0..self.lengths.len() {
+        for k in 0..n {
             alpha += theta[k];
             (ws.sin[k], ws.cos[k]) = alpha.sin_cos();
+            ws.theta[k] = theta[k].to_bits();
         }
+        ws.cached = true;
     }
 
     /// Writes `out[k] = u₁ + … + u_{k+1}`: the rate of `αₖ` along `u`.
@@ -165,6 +177,8 @@ impl TaskMap for PlanarTaskMap {
     fn workspace(&self) -> PlanarWorkspace {
         let n = self.lengths.len();
         PlanarWorkspace {
+            theta: vec![0; n],
+            cached: false,
             cos: vec![0.0; n],
             sin: vec![0.0; n],
             u_sum: vec![0.0; n],

@@ -1,0 +1,65 @@
+//! Task maps that cache per-`θ` terms in their workspace give, with one
+//! workspace reused across changing states, the results of a fresh
+//! workspace per call: the cache is keyed on the bits of `θ`.
+
+use faer::{Col, Mat};
+use proptest::prelude::*;
+use selfmotion_kinematics::{PlanarTask, PlanarTaskMap, TaskMap};
+
+/// `x`, `J`, `J̇` and the second rate of `map` at `(θ, θ̇)` with workspace `ws`.
+fn outputs<T: TaskMap>(
+    map: &T,
+    ws: &mut T::Workspace,
+    theta: &Col<f64>,
+    dtheta: &Col<f64>,
+) -> Vec<Mat<f64>> {
+    let (m, n) = (map.task_dim(), map.dof());
+    let mut x = Col::zeros(m);
+    map.position(ws, theta.as_ref(), x.as_mut()).unwrap();
+    let mut out = vec![
+        x.as_mat().to_owned(),
+        Mat::zeros(m, n),
+        Mat::zeros(m, n),
+        Mat::zeros(m, n),
+    ];
+    map.jacobian(ws, theta.as_ref(), out[1].as_mut()).unwrap();
+    map.jacobian_rate(ws, theta.as_ref(), dtheta.as_ref(), out[2].as_mut())
+        .unwrap();
+    map.jacobian_second_rate(
+        ws,
+        theta.as_ref(),
+        dtheta.as_ref(),
+        theta.as_ref(),
+        out[3].as_mut(),
+    )
+    .unwrap();
+    out
+}
+
+proptest! {
+    /// A sequence of states (with immediate repeats, and each state followed
+    /// by the first one again) through one workspace matches fresh workspaces.
+    #[test]
+    fn planar_cache_is_exact(
+        n in 3usize..8,
+        orientation in any::<bool>(),
+        states in prop::collection::vec((prop::array::uniform7(-4.0f64..4.0), 0usize..3), 1..8),
+    ) {
+        let task = if orientation && n > 3 { PlanarTask::PositionAndOrientation } else { PlanarTask::Position };
+        let lengths: Vec<f64> = (0..n).map(|k| 0.5 - 0.05 * k as f64).collect();
+        let map = PlanarTaskMap::new(&lengths, task).unwrap();
+        let mut shared = map.workspace();
+        let first = states[0].0;
+        for (values, repeat) in &states {
+            for (values, repeat) in [(values, *repeat), (&first, 0)] {
+            let theta = Col::from_fn(n, |i| values[i]);
+            let dtheta = Col::from_fn(n, |i| values[(i + 3) % 7] - 1.0);
+            for _ in 0..=repeat {
+                let reused = outputs(&map, &mut shared, &theta, &dtheta);
+                let fresh = outputs(&map, &mut map.workspace(), &theta, &dtheta);
+                prop_assert_eq!(reused, fresh);
+            }
+            }
+        }
+    }
+}
