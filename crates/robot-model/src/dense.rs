@@ -67,7 +67,8 @@ pub fn copy(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) -> Result<(), ModelE
 /// was) with its Cholesky factor `L`, `A = L Lᵀ`: column by column over
 /// contiguous slices for column-major storage, else by the row-oriented
 /// (Cholesky–Banachiewicz) recurrence; both do the same operations in the
-/// same order, so they give the same bits. Measured here against faer's
+/// same order, so they give the same bits. A column is scaled by the
+/// reciprocal of its pivot (one division per column, not per entry). Measured here against faer's
 /// blocked LLT: 38 against 64 ns at 3×3, 0.87–1.19 against 1.06–1.17 µs at
 /// 21×21; faer is ahead from about 32×32.
 ///
@@ -92,12 +93,13 @@ pub fn cholesky_in_place(mut a: MatMut<'_, f64>) -> Result<(), ModelError> {
         }
         let pivot = checked_pivot(j, pivot)?;
         a[(j, j)] = pivot;
+        let inverse = 1.0 / pivot;
         for i in j + 1..k {
             let mut s = a[(i, j)];
             for p in 0..j {
                 s -= a[(i, p)] * a[(j, p)];
             }
-            a[(i, j)] = s / pivot;
+            a[(i, j)] = s * inverse;
         }
     }
     Ok(())
@@ -137,8 +139,9 @@ fn cholesky_columns(
         }
         let pivot = checked_pivot(j, column[0])?;
         column[0] = pivot;
+        let inverse = 1.0 / pivot;
         for c in &mut column[1..] {
-            *c /= pivot;
+            *c *= inverse;
         }
     }
     Ok(())
@@ -147,7 +150,12 @@ fn cholesky_columns(
 /// Overwrites `rhs` (k×r) with `A⁻¹ rhs`, where `A = L Lᵀ` and `L` (k×k) is the
 /// lower Cholesky factor of `A`: forward substitution `L Y = B`, then back
 /// substitution `Lᵀ X = Y`, column by column. Only the lower triangle of `l`
-/// is read. Accuracy: that of a backward-stable triangular solve.
+/// is read. Accuracy: that of a backward-stable triangular solve. Each
+/// division by a pivot is a product with its reciprocal, which does not
+/// depend on the right-hand side: out-of-order execution forms it ahead,
+/// and the substitution's dependency chain carries a multiplication
+/// instead of a division (about a tenth of the paper arm's step was spent
+/// waiting on those divisions).
 ///
 /// # Errors
 /// [`ModelError::Dimension`] for a non-square `l` or `rhs` without k rows;
@@ -175,7 +183,7 @@ pub fn cholesky_solve_in_place(
             let b = b.rb_mut().col_mut(c).as_slice_mut();
             for j in 0..k {
                 let column = &l.col(j).as_slice()[j..];
-                b[j] /= column[0];
+                b[j] *= 1.0 / column[0];
                 let bj = b[j];
                 for (bi, lij) in b[j + 1..].iter_mut().zip(&column[1..]) {
                     *bi -= lij * bj;
@@ -187,7 +195,7 @@ pub fn cholesky_solve_in_place(
                 for (bi, lij) in b[j + 1..].iter().zip(&column[1..]) {
                     s -= lij * bi;
                 }
-                b[j] = s / column[0];
+                b[j] = s * (1.0 / column[0]);
             }
         }
         return Ok(());
@@ -195,7 +203,7 @@ pub fn cholesky_solve_in_place(
     for c in 0..rhs.ncols() {
         let mut b = rhs.rb_mut().col_mut(c);
         for j in 0..k {
-            b[j] /= l[(j, j)];
+            b[j] *= 1.0 / l[(j, j)];
             let bj = b[j];
             for i in j + 1..k {
                 b[i] -= l[(i, j)] * bj;
@@ -206,7 +214,7 @@ pub fn cholesky_solve_in_place(
             for i in j + 1..k {
                 s -= l[(i, j)] * b[i];
             }
-            b[j] = s / l[(j, j)];
+            b[j] = s * (1.0 / l[(j, j)]);
         }
     }
     Ok(())
