@@ -294,10 +294,14 @@ impl SmallestEigenvalue {
             if count == 0 && step.abs() <= tolerance {
                 return Ok(candidate.clamp(lo, hi));
             }
+            // An iterate right of λ_min (rounding can put one there once
+            // Laguerre has converged) ends the run of steps from the left
+            // that the slowness test compares; without this reset the
+            // halving bracket made every later step look slow and the
+            // iteration crept to the tolerance by bisection (the paper arm's
+            // M̂: 10 iterations instead of 4).
             let slow = count == 0 && step.abs() > 0.5 * last_step.abs();
-            if count == 0 {
-                last_step = step;
-            }
+            last_step = if count == 0 { step } else { f64::INFINITY };
             // A step of at most `tolerance`, or one from the left that would
             // pass `hi` (Laguerre from the left never passes λ_min in exact
             // arithmetic, so only rounding can cause it), puts λ_min within
