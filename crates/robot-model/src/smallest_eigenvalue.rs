@@ -19,7 +19,8 @@
 //! form, free of overflow. (3) Laguerre's iteration for a polynomial with
 //! real roots, started left of every eigenvalue (at Gershgorin's lower
 //! bound, or at 0 if a Sturm count there shows the matrix is positive
-//! semi-definite), increases monotonically to the smallest one and converges
+//! semi-definite; for k ≤ 3 just left of the closed-form root of the
+//! characteristic polynomial), increases monotonically to the smallest one and converges
 //! cubically. Every iterate is checked by its Sturm count: a count of zero
 //! raises the lower end of a bracket `[lo, hi] ∋ λ_min`, a positive count
 //! lowers the upper end, and a step that would leave the bracket is replaced
@@ -239,7 +240,15 @@ impl SmallestEigenvalue {
                 hi = 0.0;
             }
         }
-        let mut x = lo;
+        // For k ≤ 3 the closed form of the characteristic polynomial's
+        // smallest root (accurate to a few tolerances), moved left by four,
+        // is a start just left of λ_min: two evaluations instead of about
+        // five on an estimated inertia. The Sturm count of the first
+        // evaluation checks it like any other iterate.
+        let mut x = match closed_form_minimum(d, e).map(|estimate| estimate - 4.0 * tolerance) {
+            Some(start) if start > lo && start < hi => start,
+            _ => lo,
+        };
         // The previous Laguerre step from the left: near a multiple λ_min
         // Laguerre converges only linearly (by a factor that tends to 1 as
         // the dimension grows), which shows as a step more than half the
@@ -324,5 +333,30 @@ impl SmallestEigenvalue {
             what: "smallest eigenvalue (Laguerre)",
             iterations: MAX_ITERATIONS,
         })
+    }
+}
+
+/// The smallest eigenvalue of a symmetric tridiagonal of dimension 2 or 3
+/// (diagonal `d`, off-diagonal `e`) in closed form, accurate to rounding in
+/// `‖T‖` (absolute); `None` for other dimensions. For k = 3 the trigonometric
+/// solution of the characteristic cubic: with `m = tr T / 3`,
+/// `p = sqrt(‖T − mI‖_F² / 6)` and `r = det(T − mI) / (2p³)`,
+/// `λ_min = m + 2p cos(acos(r)/3 + 2π/3)`.
+fn closed_form_minimum(d: &[f64], e: &[f64]) -> Option<f64> {
+    match d.len() {
+        2 => Some(0.5 * (d[0] + d[1]) - (0.5 * (d[0] - d[1])).hypot(e[0])),
+        3 => {
+            let m = (d[0] + d[1] + d[2]) / 3.0;
+            let (a0, a1, a2) = (d[0] - m, d[1] - m, d[2] - m);
+            let (e0, e1) = (e[0] * e[0], e[1] * e[1]);
+            let p = ((a0 * a0 + a1 * a1 + a2 * a2 + 2.0 * (e0 + e1)) / 6.0).sqrt();
+            if p == 0.0 {
+                return Some(m);
+            }
+            let det = a0 * a1 * a2 - a0 * e1 - a2 * e0;
+            let r = (det / (2.0 * p * p * p)).clamp(-1.0, 1.0);
+            Some(m + 2.0 * p * (r.acos() / 3.0 + 2.0 * core::f64::consts::FRAC_PI_3).cos())
+        }
+        _ => None,
     }
 }

@@ -68,6 +68,31 @@ proptest! {
         prop_assert!((got - d[0]).abs() <= 1e-12 * a.norm_l2(), "got {got:e}, want {:e}", d[0]);
     }
 
+    /// Dimensions 2 and 3, where the iteration starts from the closed-form
+    /// root: random, clustered (a triple eigenvalue included), and nearly
+    /// singular spectra, to 1e-12 ‖A‖_F (absolute, as everywhere).
+    #[test]
+    fn closed_form_start_in_dimensions_two_and_three(
+        k in 2usize..=3,
+        entries in prop::collection::vec(-3.0f64..3.0, 9),
+        spectrum in prop::array::uniform3(-4.0f64..4.0),
+        kind in 0usize..4,
+        exponent in 0.0f64..12.0,
+    ) {
+        let g = Mat::from_fn(k, k, |i, j| entries[i * 3 + j] + entries[j * 3 + i]);
+        let d: Vec<f64> = match kind {
+            0 => spectrum[..k].to_vec(),
+            1 => vec![spectrum[0]; k],
+            2 => (0..k).map(|i| if i == 0 { spectrum[0] } else { spectrum[1] }).collect(),
+            _ => (0..k).map(|i| if i == 0 { 10f64.powf(-exponent) } else { 1.0 + i as f64 }).collect(),
+        };
+        let a = with_spectrum(&g, &d);
+        let want = d.iter().copied().fold(f64::INFINITY, f64::min);
+        let got = smallest(&a);
+        prop_assert!((got - want).abs() <= 1e-12 * a.norm_l2().max(f64::MIN_POSITIVE),
+            "k = {k}, spectrum {d:?}: got {got:e}, want {want:e}");
+    }
+
     /// Decoupled blocks (zero off-diagonal couplings after reduction) and
     /// diagonal input: the minimum of the diagonal exactly.
     #[test]
