@@ -220,6 +220,39 @@ pub fn cholesky_solve_in_place(
     Ok(())
 }
 
+/// `o += A (α x)` for a column-major `A` with `M` rows, column by column
+/// like the general loop (the same operations in the same order, hence the
+/// same bits) but with the `M` sums held in registers: at the controller's
+/// sizes (2–7 rows) the general loop's per-column set-up cost more than
+/// its arithmetic.
+fn axpy_columns<const M: usize>(
+    o: &mut [f64],
+    a: MatRef<'_, f64, usize, usize, faer::ContiguousFwd>,
+    xs: &[f64],
+    alpha: f64,
+) {
+    let mut sums: [f64; M] = core::array::from_fn(|i| o[i]);
+    for (column, &xj) in a.col_iter().zip(xs) {
+        let xj = alpha * xj;
+        let column = &column.as_slice()[..M];
+        for i in 0..M {
+            sums[i] += column[i] * xj;
+        }
+    }
+    o[..M].copy_from_slice(&sums);
+}
+
+/// `Σ a_i b_i` over the first `N` entries, summed from 0 in order (the bits
+/// of the general iterator sum), unrolled.
+fn dot_fixed<const N: usize>(a: &[f64], b: &[f64]) -> f64 {
+    let (a, b) = (&a[..N], &b[..N]);
+    let mut s = 0.0;
+    for i in 0..N {
+        s += a[i] * b[i];
+    }
+    s
+}
+
 /// `out ← β out + α A x` (A m×n, x n, out m). With `β = 0` the old `out` is
 /// not read (it may hold NaN). A column-major `A` is traversed by columns
 /// (axpy), a row-major one (the transpose of a column-major matrix, such as
@@ -253,18 +286,34 @@ pub fn gemv(
             } else if beta != 1.0 {
                 o.iter_mut().for_each(|v| *v *= beta);
             }
-            for (column, &xj) in a.col_iter().zip(xs) {
-                let xj = alpha * xj;
-                for (v, &aij) in o.iter_mut().zip(column.as_slice()) {
-                    *v += aij * xj;
+            match m {
+                1 => axpy_columns::<1>(o, a, xs, alpha),
+                2 => axpy_columns::<2>(o, a, xs, alpha),
+                3 => axpy_columns::<3>(o, a, xs, alpha),
+                4 => axpy_columns::<4>(o, a, xs, alpha),
+                6 => axpy_columns::<6>(o, a, xs, alpha),
+                7 => axpy_columns::<7>(o, a, xs, alpha),
+                _ => {
+                    for (column, &xj) in a.col_iter().zip(xs) {
+                        let xj = alpha * xj;
+                        for (v, &aij) in o.iter_mut().zip(column.as_slice()) {
+                            *v += aij * xj;
+                        }
+                    }
                 }
             }
             return Ok(());
         }
         if let Some(at) = a.transpose().try_as_col_major() {
+            let dot = match n {
+                2 => dot_fixed::<2>,
+                3 => dot_fixed::<3>,
+                6 => dot_fixed::<6>,
+                7 => dot_fixed::<7>,
+                _ => |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum(),
+            };
             for (v, row) in o.iter_mut().zip(at.col_iter()) {
-                let s: f64 = row.as_slice().iter().zip(xs).map(|(a, b)| a * b).sum();
-                *v = blend(*v, s);
+                *v = blend(*v, dot(row.as_slice(), xs));
             }
             return Ok(());
         }
