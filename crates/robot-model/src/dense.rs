@@ -127,6 +127,14 @@ fn cholesky_columns(
     mut a: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
 ) -> Result<(), ModelError> {
     let k = a.nrows();
+    match k {
+        2 => return cholesky_fixed::<2>(a),
+        3 => return cholesky_fixed::<3>(a),
+        4 => return cholesky_fixed::<4>(a),
+        6 => return cholesky_fixed::<6>(a),
+        7 => return cholesky_fixed::<7>(a),
+        _ => {}
+    }
     for j in 0..k {
         let (done, mut rest) = a.rb_mut().split_at_col_mut(j);
         let column = &mut rest.rb_mut().col_mut(0).as_slice_mut()[j..];
@@ -145,6 +153,98 @@ fn cholesky_columns(
         }
     }
     Ok(())
+}
+
+/// [`cholesky_columns`] for `K` rows on a copy of the lower triangle in
+/// registers (the same operations in the same order, hence the same bits):
+/// at the controller's sizes the general loops' set-up per column cost more
+/// than the arithmetic.
+fn cholesky_fixed<const K: usize>(
+    mut a: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
+) -> Result<(), ModelError> {
+    let mut l = [[0.0_f64; K]; K];
+    for (j, column) in l.iter_mut().enumerate() {
+        column[j..].copy_from_slice(&a.as_ref().col(j).as_slice()[j..K]);
+    }
+    for j in 0..K {
+        for p in 0..j {
+            let ljp = l[p][j];
+            for i in j..K {
+                l[j][i] -= ljp * l[p][i];
+            }
+        }
+        let pivot = checked_pivot(j, l[j][j])?;
+        l[j][j] = pivot;
+        let inverse = 1.0 / pivot;
+        for i in j + 1..K {
+            l[j][i] *= inverse;
+        }
+    }
+    for (j, column) in l.iter().enumerate() {
+        a.rb_mut().col_mut(j).as_slice_mut()[j..K].copy_from_slice(&column[j..]);
+    }
+    Ok(())
+}
+
+/// The substitutions of [`cholesky_solve_in_place`] on column-major storage,
+/// over contiguous slices.
+fn solve_columns(
+    l: MatRef<'_, f64, usize, usize, faer::ContiguousFwd>,
+    mut b: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
+) {
+    let k = l.nrows();
+    for c in 0..b.ncols() {
+        let b = b.rb_mut().col_mut(c).as_slice_mut();
+        for j in 0..k {
+            let column = &l.col(j).as_slice()[j..];
+            b[j] *= 1.0 / column[0];
+            let bj = b[j];
+            for (bi, lij) in b[j + 1..].iter_mut().zip(&column[1..]) {
+                *bi -= lij * bj;
+            }
+        }
+        for j in (0..k).rev() {
+            let column = &l.col(j).as_slice()[j..];
+            let mut s = b[j];
+            for (bi, lij) in b[j + 1..].iter().zip(&column[1..]) {
+                s -= lij * bi;
+            }
+            b[j] = s * (1.0 / column[0]);
+        }
+    }
+}
+
+/// The substitutions of [`cholesky_solve_in_place`] for `K` rows, with `L`
+/// and each right-hand side in registers (the same operations in the same
+/// order, hence the same bits).
+fn solve_fixed<const K: usize>(
+    l: MatRef<'_, f64, usize, usize, faer::ContiguousFwd>,
+    mut b: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
+) {
+    let mut lc = [[0.0_f64; K]; K];
+    for (j, column) in lc.iter_mut().enumerate() {
+        column[j..].copy_from_slice(&l.col(j).as_slice()[j..K]);
+    }
+    for c in 0..b.ncols() {
+        let slot = &mut b.rb_mut().col_mut(c).as_slice_mut()[..K];
+        let mut x = [0.0_f64; K];
+        x.copy_from_slice(slot);
+        for j in 0..K {
+            x[j] *= 1.0 / lc[j][j];
+            let xj = x[j];
+            for i in j + 1..K {
+                x[i] -= lc[j][i] * xj;
+            }
+        }
+        for j in (0..K).rev() {
+            let mut s = x[j];
+            for i in j + 1..K {
+                s -= lc[j][i] * x[i];
+            }
+            x[j] = s * (1.0 / lc[j][j]);
+        }
+        slot.copy_from_slice(&x);
+    }
 }
 
 /// Overwrites `rhs` (k×r) with `A⁻¹ rhs`, where `A = L Lᵀ` and `L` (k×k) is the
@@ -178,25 +278,14 @@ pub fn cholesky_solve_in_place(
             });
         }
     }
-    if let (Some(l), Some(mut b)) = (l.try_as_col_major(), rhs.rb_mut().try_as_col_major_mut()) {
-        for c in 0..b.ncols() {
-            let b = b.rb_mut().col_mut(c).as_slice_mut();
-            for j in 0..k {
-                let column = &l.col(j).as_slice()[j..];
-                b[j] *= 1.0 / column[0];
-                let bj = b[j];
-                for (bi, lij) in b[j + 1..].iter_mut().zip(&column[1..]) {
-                    *bi -= lij * bj;
-                }
-            }
-            for j in (0..k).rev() {
-                let column = &l.col(j).as_slice()[j..];
-                let mut s = b[j];
-                for (bi, lij) in b[j + 1..].iter().zip(&column[1..]) {
-                    s -= lij * bi;
-                }
-                b[j] = s * (1.0 / column[0]);
-            }
+    if let (Some(l), Some(b)) = (l.try_as_col_major(), rhs.rb_mut().try_as_col_major_mut()) {
+        match k {
+            2 => solve_fixed::<2>(l, b),
+            3 => solve_fixed::<3>(l, b),
+            4 => solve_fixed::<4>(l, b),
+            6 => solve_fixed::<6>(l, b),
+            7 => solve_fixed::<7>(l, b),
+            _ => solve_columns(l, b),
         }
         return Ok(());
     }
