@@ -25,6 +25,11 @@ const SMALL_DIM: usize = 24;
 /// Largest dimension of a single-vector solve by [`dense::cholesky_solve_in_place`].
 const SMALL_SOLVE_DIM: usize = 32;
 
+/// Largest dimension for which every solve, any number of right-hand sides,
+/// goes through [`dense::cholesky_solve_in_place`], whose substitutions run
+/// on registers up to 7 rows (`W = M̂⁻¹ Y_f` for n ≤ 7 joints).
+const FIXED_SOLVE_DIM: usize = 7;
+
 /// The Cholesky factor of a `dim`×`dim` SPD matrix and the scratch to make and use it.
 pub(crate) struct SpdFactor {
     l: Mat<f64>,
@@ -97,18 +102,21 @@ impl SpdFactor {
     }
 
     /// Overwrites `rhs` (dim×k) with `A⁻¹ rhs`, using the last successful
-    /// factor. A single column of at most [`SMALL_SOLVE_DIM`] rows goes
-    /// through the plain-loop substitutions of [`dense`], anything else
-    /// through faer's blocked solve. Measured here: for one vector, 411
-    /// against faer's 560 ns at 21 rows, but 1.33 against 1.12 µs at 40 and
-    /// 3.30 against 2.78 µs at 77; for the 7×21 right-hand side `Y_f` the
-    /// plain loops took 2.5× faer's instructions (callgrind, 7-link step).
+    /// factor. Up to [`FIXED_SOLVE_DIM`] rows, and for a single column of at
+    /// most [`SMALL_SOLVE_DIM`] rows, through the substitutions of [`dense`];
+    /// anything else through faer's blocked solve. Measured here: for one
+    /// vector, 411 against faer's 560 ns at 21 rows, but 1.33 against 1.12 µs
+    /// at 40 and 3.30 against 2.78 µs at 77; for the 7×21 right-hand side
+    /// `Y_f` the general plain loops took 2.5× faer's instructions, the
+    /// register-held ones of 7 rows fewer than faer's (callgrind, 7-link step:
+    /// 97.9k against 96.9k instructions per step).
     ///
     /// # Errors
     /// A wrong number of rows in `rhs`; a non-finite pivot (input with
     /// infinities that the factorization let through).
     pub(crate) fn solve_in_place(&mut self, mut rhs: MatMut<'_, f64>) -> Result<(), ModelError> {
-        if rhs.ncols() == 1 && self.l.nrows() <= SMALL_SOLVE_DIM {
+        let dim = self.l.nrows();
+        if dim <= FIXED_SOLVE_DIM || (rhs.ncols() == 1 && dim <= SMALL_SOLVE_DIM) {
             return dense::cholesky_solve_in_place(self.l.as_ref(), rhs);
         }
         check_shape(
