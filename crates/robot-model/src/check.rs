@@ -8,9 +8,28 @@ use faer::{ColRef, MatRef};
 
 /// Checks that `v` has `len` rows and only finite entries.
 ///
+/// The common case, a short contiguous finite vector of the right length
+/// (the joint states: dozens of checks per controller step), is decided
+/// inline; anything else goes to the general check.
+///
 /// # Errors
 /// [`ModelError::Dimension`] or [`ModelError::NonFinite`], naming `what`.
+#[inline]
 pub fn check_col(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(), ModelError> {
+    if v.nrows() == len && len < 8 {
+        if let Some(contiguous) = v.try_as_col_major() {
+            let probe: f64 = contiguous.as_slice().iter().map(|x| x * 0.0).sum();
+            if probe == 0.0 {
+                return Ok(());
+            }
+        }
+    }
+    check_col_general(what, v, len)
+}
+
+/// [`check_col`] for every other case, and the error reports.
+#[inline(never)]
+fn check_col_general(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(), ModelError> {
     if v.nrows() != len {
         return Err(ModelError::Dimension {
             what,
