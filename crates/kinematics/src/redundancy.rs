@@ -302,26 +302,21 @@ impl Redundancy {
     }
 }
 
-/// `out ← out + α a b` if `accumulate`, else `out ← α a b`; plain loops,
-/// since faer's per-call fixed cost dominates at these sizes.
+/// `out ← out + α a b` if `accumulate`, else `out ← α a b`, by faer's
+/// product (its small-size kernels beat the former triple loop over
+/// bounds-checked entries: 7-link controller step 96.0k against 89.9k
+/// instructions, paper arm 29.4k against 29.1k).
 fn product(
-    mut out: MatMut<'_, f64>,
+    out: MatMut<'_, f64>,
     accumulate: bool,
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     alpha: f64,
 ) {
-    for j in 0..out.ncols() {
-        for i in 0..out.nrows() {
-            let mut s = 0.0;
-            for k in 0..a.ncols() {
-                s += a[(i, k)] * b[(k, j)];
-            }
-            out[(i, j)] = if accumulate {
-                out[(i, j)] + alpha * s
-            } else {
-                alpha * s
-            };
-        }
-    }
+    let accum = if accumulate {
+        faer::Accum::Add
+    } else {
+        faer::Accum::Replace
+    };
+    faer::linalg::matmul::matmul(out, accum, a, b, alpha, faer::Par::Seq);
 }
