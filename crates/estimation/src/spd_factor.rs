@@ -27,8 +27,8 @@ const SMALL_SOLVE_DIM: usize = 32;
 
 /// Largest dimension for which every solve, any number of right-hand sides,
 /// goes through [`dense::cholesky_solve_in_place`], whose substitutions run
-/// on registers up to 7 rows (`W = M̂⁻¹ Y_f` for n ≤ 7 joints).
-const FIXED_SOLVE_DIM: usize = 7;
+/// on registers up to 9 rows (`W = M̂⁻¹ Y_f` for n ≤ 9 joints).
+const FIXED_SOLVE_DIM: usize = 9;
 
 /// The Cholesky factor of a `dim`×`dim` SPD matrix and the scratch to make and use it.
 pub(crate) struct SpdFactor {

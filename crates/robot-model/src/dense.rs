@@ -131,8 +131,11 @@ fn cholesky_columns(
         2 => return cholesky_fixed::<2>(a),
         3 => return cholesky_fixed::<3>(a),
         4 => return cholesky_fixed::<4>(a),
+        5 => return cholesky_fixed::<5>(a),
         6 => return cholesky_fixed::<6>(a),
         7 => return cholesky_fixed::<7>(a),
+        8 => return cholesky_fixed::<8>(a),
+        9 => return cholesky_fixed::<9>(a),
         _ => {}
     }
     for j in 0..k {
@@ -155,10 +158,10 @@ fn cholesky_columns(
     Ok(())
 }
 
-/// [`cholesky_columns`] for `K` rows on a copy of the lower triangle in
+/// [`cholesky_columns`] for `K ≤ 9` rows on a copy of the lower triangle in
 /// registers (the same operations in the same order, hence the same bits):
-/// at the controller's sizes the general loops' set-up per column cost more
-/// than the arithmetic.
+/// at these sizes (the joints of an arm, the paper arm's 9 parameters) the
+/// general loops' set-up per column cost more than the arithmetic.
 fn cholesky_fixed<const K: usize>(
     mut a: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
 ) -> Result<(), ModelError> {
@@ -283,8 +286,11 @@ pub fn cholesky_solve_in_place(
             2 => solve_fixed::<2>(l, b),
             3 => solve_fixed::<3>(l, b),
             4 => solve_fixed::<4>(l, b),
+            5 => solve_fixed::<5>(l, b),
             6 => solve_fixed::<6>(l, b),
             7 => solve_fixed::<7>(l, b),
+            8 => solve_fixed::<8>(l, b),
+            9 => solve_fixed::<9>(l, b),
             _ => solve_columns(l, b),
         }
         return Ok(());
