@@ -25,10 +25,11 @@
 //! w = x − l₃[cos ψ, sin ψ]; the closed-form 2-link inverse kinematics of
 //! (l₁, l₂) to w gives two elbow branches (θ₁, θ₂) and θ₃ = ψ − θ₁ − θ₂.
 //! margin(x) is the maximum of m over ψ ∈ [0, 2π) and both branches: a uniform
-//! grid over ψ, then a golden-section search on the bracket around the best
-//! grid point of each branch. The grid spacing bounds what the search can miss:
-//! a maximum whose basin is narrower than two grid cells may be found only to
-//! within the grid's resolution.
+//! grid over ψ, then a golden-section search on the bracket of two cells around
+//! every local maximum of the grid (cyclically) of each branch. The grid
+//! spacing bounds what the search can miss: a maximum whose basin holds no
+//! local maximum of the grid within one cell may be found only to within the
+//! grid's resolution.
 
 use std::f64::consts::{PI, TAU};
 
@@ -216,31 +217,41 @@ impl ThreeLinkFeasibility {
         }
         let step = TAU / self.grid as f64;
         let mut best: Option<BestConfiguration> = None;
-        for elbow in [1.0, -1.0] {
-            // Best grid point of this branch; the stretched and folded
-            // orientations atan2(x) and atan2(x) + π are added because at the
-            // annulus boundary they are the only reachable ones.
-            let direction = x[1].atan2(x[0]);
-            let mut branch_best: Option<(f64, f64)> = None;
-            let candidates = (0..self.grid)
-                .map(|k| k as f64 * step)
-                .chain([direction, direction + PI]);
-            for psi in candidates {
-                let value = self.branch_margin(x, psi, elbow);
-                if value > branch_best.map_or(f64::NEG_INFINITY, |b| b.1) {
-                    branch_best = Some((psi, value));
+        let mut consider = |config: Option<BestConfiguration>| {
+            if let Some(config) = config {
+                if best.is_none_or(|b| config.margin > b.margin) {
+                    best = Some(config);
                 }
             }
-            let Some((psi0, _)) = branch_best else {
-                continue;
-            };
-            let psi = self.golden_section(x, elbow, psi0 - step, psi0 + step, psi0);
-            for candidate in [psi, psi0] {
-                if let Some(config) = self.branch_configuration(x, candidate, elbow) {
-                    if best.is_none_or(|b| config.margin > b.margin) {
-                        best = Some(config);
-                    }
+        };
+        for elbow in [1.0, -1.0] {
+            let value = |k: usize| self.branch_margin(x, (k % self.grid) as f64 * step, elbow);
+            // Every local maximum of the cyclic grid is refined, not only the
+            // best one: the margin is a minimum of joint margins, with sharp
+            // peaks where two of them cross, and a peak between two samples
+            // can beat the best sample of another basin (found by the
+            // brute-force test: 3e-4 rad lost with the best sample alone).
+            let (first, second) = (value(0), value(1));
+            let (mut previous, mut current) = (value(self.grid - 1), first);
+            for k in 0..self.grid {
+                let next = match k + 1 {
+                    1 => second,
+                    j if j == self.grid => first,
+                    j => value(j),
+                };
+                if current.is_finite() && current > previous && current >= next {
+                    let psi0 = k as f64 * step;
+                    let psi = self.golden_section(x, elbow, psi0 - step, psi0 + step, psi0);
+                    consider(self.branch_configuration(x, psi, elbow));
+                    consider(self.branch_configuration(x, psi0, elbow));
                 }
+                (previous, current) = (current, next);
+            }
+            // The stretched and folded orientations atan2(x) and atan2(x) + π:
+            // at the annulus boundary they are the only reachable ones.
+            let direction = x[1].atan2(x[0]);
+            for psi in [direction, direction + PI] {
+                consider(self.branch_configuration(x, psi, elbow));
             }
         }
         Ok(best)
