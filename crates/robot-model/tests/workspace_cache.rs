@@ -4,7 +4,8 @@
 
 use faer::{Col, Mat};
 use proptest::prelude::*;
-use selfmotion_model::{Dynamics, PaperArm, PlanarArm, PlanarLink, Plane};
+use selfmotion_model::chain::SerialChain;
+use selfmotion_model::{ChainDynamics, Dynamics, Friction, PaperArm, PlanarArm, PlanarLink, Plane};
 
 /// Every output of `model` at `(θ, θ̇, v, φ)` with the workspace `ws`.
 fn outputs<D: Dynamics>(
@@ -124,6 +125,46 @@ proptest! {
                 for _ in 0..=repeat {
                     let reused = outputs(&arm, &mut shared, &theta, &dtheta, &v, &phi);
                     let fresh = outputs(&arm, &mut arm.workspace(), &theta, &dtheta, &v, &phi);
+                    prop_assert_eq!(&reused, &fresh);
+                }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// The same for the shipped Panda (spatial chain: poses cached in both
+    /// the `f64` and the dual-number frames, the latter keyed on `θ` and `θ̇`).
+    /// Each state is followed by the same `θ` with another `θ̇`, then by the
+    /// first state again.
+    #[test]
+    fn chain_cache_is_exact(
+        states in prop::collection::vec(
+            (prop::array::uniform7(-2.5f64..2.5), prop::array::uniform7(-2.0f64..2.0), 0usize..2),
+            1..4,
+        )
+    ) {
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/panda.urdf");
+        let chain = SerialChain::from_urdf_file(urdf, "panda_tool").unwrap();
+        let model = ChainDynamics::new(chain, Friction::Viscous).unwrap();
+        let phi = model.parameters();
+        let mut shared = model.workspace();
+        let first = (states[0].0, states[0].1);
+        for (theta, dtheta, repeat) in &states {
+            let other_rate = dtheta.map(|w| 0.5 - w);
+            for ((theta, dtheta), repeat) in [
+                ((theta, dtheta), *repeat),
+                ((theta, &other_rate), 0),
+                ((&first.0, &first.1), 0),
+            ] {
+                let theta = Col::from_fn(7, |i| theta[i]);
+                let dtheta = Col::from_fn(7, |i| dtheta[i]);
+                let v = Col::from_fn(7, |i| dtheta[(i + 3) % 7] + 0.25);
+                for _ in 0..=repeat {
+                    let reused = outputs(&model, &mut shared, &theta, &dtheta, &v, &phi);
+                    let fresh = outputs(&model, &mut model.workspace(), &theta, &dtheta, &v, &phi);
                     prop_assert_eq!(&reused, &fresh);
                 }
             }

@@ -8,11 +8,26 @@
 
 use super::{JointKind, SerialChain};
 use nalgebra::{Matrix3, RealField, Vector3};
+use num_dual::Dual64;
 
 /// The scalars the recursions run on: `f64` and `num_dual::Dual64`.
-pub(crate) trait Real: RealField + Copy + From<f64> {}
+pub(crate) trait Real: RealField + Copy + From<f64> {
+    /// Bit-for-bit equality (both parts of a dual number; `PartialEq` of a
+    /// dual number compares only the real part).
+    fn same_bits(&self, other: &Self) -> bool;
+}
 
-impl<T: RealField + Copy + From<f64>> Real for T {}
+impl Real for f64 {
+    fn same_bits(&self, other: &Self) -> bool {
+        self.to_bits() == other.to_bits()
+    }
+}
+
+impl Real for Dual64 {
+    fn same_bits(&self, other: &Self) -> bool {
+        self.re.to_bits() == other.re.to_bits() && self.eps.to_bits() == other.eps.to_bits()
+    }
+}
 
 /// A spatial motion vector `(ω, v)` (rad/s, m/s, or their rates).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,6 +102,12 @@ pub(crate) struct Frames<T: Real> {
     pub acceleration: Vec<Motion<T>>,
     /// Scratch: joint subspaces carried out to a later body's frame.
     pub carried: Vec<Motion<T>>,
+    /// The `q` that `rotation`, `translation` and `subspace` were computed
+    /// from, once `posed`: the poses are reused while the same `q` (bit for
+    /// bit) comes back (a controller step evaluates the chain's dynamics six
+    /// times at one `θ`, four of them in `f64`).
+    posed_q: Vec<T>,
+    posed: bool,
 }
 
 impl<T: Real> Frames<T> {
@@ -128,6 +149,8 @@ impl<T: Real> Frames<T> {
             velocity: vec![Motion::zero(); n],
             acceleration: vec![Motion::zero(); n],
             carried: vec![Motion::zero(); n],
+            posed_q: vec![T::zero(); n],
+            posed: false,
         }
     }
 
@@ -137,17 +160,40 @@ impl<T: Real> Frames<T> {
     }
 
     /// The forward pass from the loaded `q, dq, ddq`: poses
-    /// `ⁱ⁻¹T_i = origin_i · motion_i(q_i)`, and
+    /// `ⁱ⁻¹T_i = origin_i · motion_i(q_i)` (kept if `q` is the last one), and
     /// `v_i = X_i v_{i−1} + S_i q̇_i`,
     /// `a_i = X_i a_{i−1} + S_i q̈_i + v_i ×ₘ S_i q̇_i`,
     /// from `v_0 = 0` and `a_0 = (0, −g)` if `gravity`, else `a_0 = 0`.
     pub fn forward(&mut self, gravity: bool) {
+        self.pose();
         let mut velocity = Motion::zero();
         let mut acceleration = if gravity {
             self.base_acceleration
         } else {
             Motion::zero()
         };
+        for i in 0..self.dof() {
+            let (rotation, translation) = (&self.rotation[i], &self.translation[i]);
+            let subspace = self.subspace[i];
+            velocity = velocity
+                .in_child(rotation, translation)
+                .add_scaled(&subspace, self.dq[i]);
+            acceleration = acceleration
+                .in_child(rotation, translation)
+                .add_scaled(&subspace, self.ddq[i])
+                .add_scaled(&velocity.cross(&subspace), self.dq[i]);
+            self.velocity[i] = velocity;
+            self.acceleration[i] = acceleration;
+        }
+    }
+
+    /// Poses and joint subspaces of every body from `q`, unless they are
+    /// those of the same `q` already.
+    fn pose(&mut self) {
+        let n = self.dof();
+        if self.posed && (0..n).all(|i| self.q[i].same_bits(&self.posed_q[i])) {
+            return;
+        }
         for (i, g) in self.geometry.iter().enumerate() {
             let q = self.q[i];
             let (rotation, translation, subspace) = match g.kind {
@@ -168,19 +214,12 @@ impl<T: Real> Frames<T> {
                     },
                 ),
             };
-            velocity = velocity
-                .in_child(&rotation, &translation)
-                .add_scaled(&subspace, self.dq[i]);
-            acceleration = acceleration
-                .in_child(&rotation, &translation)
-                .add_scaled(&subspace, self.ddq[i])
-                .add_scaled(&velocity.cross(&subspace), self.dq[i]);
             self.rotation[i] = rotation;
             self.translation[i] = translation;
             self.subspace[i] = subspace;
-            self.velocity[i] = velocity;
-            self.acceleration[i] = acceleration;
+            self.posed_q[i] = q;
         }
+        self.posed = true;
     }
 
     /// Calls `visit(i, carried)` for each body `i` in order, where
