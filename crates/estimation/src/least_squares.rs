@@ -27,6 +27,7 @@
 use crate::EstimationError;
 use crate::spd_factor::SpdFactor;
 use faer::linalg::matmul::matmul;
+use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::reborrow::ReborrowMut;
 use faer::{Accum, ColMut, ColRef, MatMut, MatRef, Par};
 use selfmotion_model::dense;
@@ -147,9 +148,10 @@ pub(crate) fn regressor_times_error(
 /// Information rate, eq. (47), scaled by `weight ∈ [0, 1]` (the projection's
 /// share, `1` when it does not act): `Ṙ = weight · Wᵀ W` for least squares, `0`
 /// for the gradient law. The lower triangle comes from one matrix product
-/// (p²n flops, faer's blocked kernel: at p = 77 the entry-by-entry dot products
-/// of length n took a fifth of a controller step) and is mirrored, so that `Ṙ`
-/// is exactly symmetric. With `weight = 0` (φ̂ on the admissible set's
+/// (faer's kernels: at p = 77 the entry-by-entry dot products of length n took
+/// a fifth of a controller step; up to p = 24 the full product, above only its
+/// lower triangle, p²n/2 flops: 70k against 61k instructions at p = 77) and is
+/// mirrored, so that `Ṙ` is exactly symmetric. With `weight = 0` (φ̂ on the admissible set's
 /// boundary, `h ≤ 0`) `Ṙ = 0` is written without the product: in the Panda
 /// demo that is most right-hand-side evaluations, 2.2 µs each.
 pub(crate) fn information_rate(
@@ -163,17 +165,39 @@ pub(crate) fn information_rate(
         return;
     }
     let p = w.ncols();
-    matmul(
-        r_dot.rb_mut(),
-        Accum::Replace,
-        w.transpose(),
-        w,
-        weight,
-        Par::Seq,
-    );
+    if p <= FULL_PRODUCT_DIM {
+        matmul(
+            r_dot.rb_mut(),
+            Accum::Replace,
+            w.transpose(),
+            w,
+            weight,
+            Par::Seq,
+        );
+    } else {
+        triangular::matmul(
+            r_dot.rb_mut(),
+            BlockStructure::TriangularLower,
+            Accum::Replace,
+            w.transpose(),
+            BlockStructure::Rectangular,
+            w,
+            BlockStructure::Rectangular,
+            weight,
+            Par::Seq,
+        );
+    }
+    // Mirror the lower triangle: row j right of the diagonal (in the columns
+    // after j) from column j below it.
     for j in 0..p {
-        for i in j + 1..p {
-            r_dot[(j, i)] = r_dot[(i, j)];
+        let (left, mut right) = r_dot.rb_mut().split_at_col_mut(j + 1);
+        let below = left.as_ref().col(j).subrows(j + 1, p - j - 1);
+        for (upper, &lower) in right.rb_mut().row_mut(j).iter_mut().zip(below.iter()) {
+            *upper = lower;
         }
     }
 }
+
+/// Largest `p` for which [`information_rate`] forms the full `WᵀW` (faer's
+/// small-matrix kernels); above, only its lower triangle (half the flops).
+const FULL_PRODUCT_DIM: usize = 24;

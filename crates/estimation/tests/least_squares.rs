@@ -119,3 +119,52 @@ fn lyapunov_rate_is_minus_half_z_squared_when_a3_holds() {
     let v1 = est.v1(&state, phi.as_ref()).unwrap();
     assert!((v1 - 0.5 * tilde.transpose() * &r * &tilde).abs() < 1e-14);
 }
+
+/// Above 24 parameters `Ṙ` comes from the lower triangle of the product
+/// alone: on the Panda (p = 77) it is still `WᵀW` to rounding and exactly
+/// symmetric.
+#[test]
+fn information_rate_of_a_large_model_is_the_symmetric_gram_matrix() {
+    use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings};
+    use selfmotion_model::chain::SerialChain;
+    use selfmotion_model::{ChainDynamics, Friction};
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/panda.urdf");
+    let chain = SerialChain::from_urdf_file(urdf, "panda_tool").unwrap();
+    let model = ChainDynamics::new(chain, Friction::Viscous).unwrap();
+    let (n, p) = (model.dof(), model.num_parameters());
+    let set = AdmissibleSet::new(model.inertia_certificate(0.1).unwrap(), 1e-9, 1e-9).unwrap();
+    let mut est = Estimator::new(n, p, EstimatorSettings::default(), set).unwrap();
+    let mut ws = model.workspace();
+    let theta = Col::from_fn(n, |i| 0.3 - 0.2 * i as f64);
+    let dtheta = Col::from_fn(n, |i| 0.4 * (i as f64).cos());
+    let phi_hat0 = model.parameters();
+    let mut state = vec![0.0; est.layout().dim()];
+    est.initial_state(
+        &model,
+        &mut ws,
+        theta.as_ref(),
+        dtheta.as_ref(),
+        phi_hat0.as_ref(),
+        Mat::<f64>::identity(p, p).as_ref(),
+        &mut state,
+    )
+    .unwrap();
+    // A nonzero filter state, so that Y_f and W are not zero.
+    let filter = est.layout().filter();
+    for (k, x) in state[filter].iter_mut().enumerate() {
+        *x += 0.01 * (k as f64).sin();
+    }
+    est.evaluate(&model, &mut ws, theta.as_ref(), dtheta.as_ref(), &state)
+        .unwrap();
+    assert!(!est.projection_active());
+    let w = est.weighted_regressor().to_owned();
+    let r_dot = est.information_rate().to_owned();
+    let expected = w.transpose() * &w;
+    assert!(expected.norm_max() > 0.0);
+    assert!(rel(r_dot.as_ref(), expected.as_ref()) < 1e-13);
+    for j in 0..p {
+        for i in 0..p {
+            assert_eq!(r_dot[(i, j)], r_dot[(j, i)]);
+        }
+    }
+}
