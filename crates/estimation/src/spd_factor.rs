@@ -4,7 +4,7 @@ use crate::symmetric_eigen::SymmetricEigen;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt;
 use faer::reborrow::ReborrowMut;
-use faer::{Mat, MatMut, MatRef, Par};
+use faer::{Mat, MatMut, MatRef, Par, auto};
 use selfmotion_model::check::check_shape;
 use selfmotion_model::{ModelError, dense};
 
@@ -30,6 +30,17 @@ const SMALL_SOLVE_DIM: usize = 32;
 /// on registers up to 9 rows (`W = M̂⁻¹ Y_f` for n ≤ 9 joints).
 const FIXED_SOLVE_DIM: usize = 9;
 
+/// faer's blocked LLT with diagonal blocks of 32 and the unblocked kernel up to
+/// 32 (faer's defaults: 64 and 128). Measured here on a 77×77 matrix (the
+/// Panda's information matrix), best of 15 × 2000 interleaved: 10.0 against
+/// 12.7 µs; 135k against 160k instructions.
+fn llt_params() -> llt::factor::LltParams {
+    let mut params: llt::factor::LltParams = auto!(f64);
+    params.recursion_threshold = 32;
+    params.block_size = 32;
+    params
+}
+
 /// The Cholesky factor of a `dim`×`dim` SPD matrix and the scratch to make and use it.
 pub(crate) struct SpdFactor {
     l: Mat<f64>,
@@ -51,7 +62,7 @@ impl SpdFactor {
         let req = StackReq::any_of(&[llt::factor::cholesky_in_place_scratch::<f64>(
             dim,
             Par::Seq,
-            Default::default(),
+            llt_params().into(),
         )]);
         Self {
             l: Mat::zeros(dim, dim),
@@ -81,7 +92,7 @@ impl SpdFactor {
                 Default::default(),
                 Par::Seq,
                 stack,
-                Default::default(),
+                llt_params().into(),
             )
             .map(|_| ())
             .map_err(|llt::factor::LltError::NonPositivePivot { index }| index)
