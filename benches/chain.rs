@@ -2,6 +2,8 @@
 //! (robots/panda.urdf, p = 77): inverse dynamics, the full
 //! regressor `Y`, `Y_M`, `Y_N`, `Y_Ṁ` and `M`.
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
 use selfmotion_model::chain::SerialChain;
@@ -29,12 +31,13 @@ fn bench_chain(c: &mut Criterion) {
     let mut y = Mat::<f64>::zeros(n, p);
     let mut m = Mat::<f64>::zeros(n, n);
     let mut tau = Col::<f64>::zeros(n);
+    let mut thetas = common::Alternating::new(th);
     let mut g = c.benchmark_group("chain7");
     g.bench_function("inverse_dynamics", |b| {
         b.iter(|| {
             model.inverse_dynamics(
                 &mut ws,
-                black_box(th),
+                black_box(thetas.next()),
                 black_box(dth),
                 black_box(v),
                 phi,
@@ -46,7 +49,7 @@ fn bench_chain(c: &mut Criterion) {
         b.iter(|| {
             model.regressor(
                 &mut ws,
-                black_box(th),
+                black_box(thetas.next()),
                 black_box(dth),
                 black_box(v),
                 y.as_mut(),
@@ -54,16 +57,25 @@ fn bench_chain(c: &mut Criterion) {
         })
     });
     g.bench_function("inertia_regressor", |b| {
-        b.iter(|| model.inertia_regressor(&mut ws, black_box(th), black_box(v), y.as_mut()))
+        b.iter(|| {
+            model.inertia_regressor(&mut ws, black_box(thetas.next()), black_box(v), y.as_mut())
+        })
     });
     g.bench_function("nonlinear_regressor", |b| {
-        b.iter(|| model.nonlinear_regressor(&mut ws, black_box(th), black_box(dth), y.as_mut()))
+        b.iter(|| {
+            model.nonlinear_regressor(
+                &mut ws,
+                black_box(thetas.next()),
+                black_box(dth),
+                y.as_mut(),
+            )
+        })
     });
     g.bench_function("inertia_rate_regressor", |b| {
         b.iter(|| {
             model.inertia_rate_regressor(
                 &mut ws,
-                black_box(th),
+                black_box(thetas.next()),
                 black_box(dth),
                 black_box(v),
                 y.as_mut(),
@@ -71,13 +83,36 @@ fn bench_chain(c: &mut Criterion) {
         })
     });
     g.bench_function("inertia", |b| {
-        b.iter(|| model.inertia(&mut ws, black_box(th), black_box(phi), m.as_mut()))
+        b.iter(|| {
+            model.inertia(
+                &mut ws,
+                black_box(thetas.next()),
+                black_box(phi),
+                m.as_mut(),
+            )
+        })
     });
     g.bench_function("nonlinear", |b| {
-        b.iter(|| model.nonlinear(&mut ws, black_box(th), black_box(dth), phi, tau.as_mut()))
+        b.iter(|| {
+            model.nonlinear(
+                &mut ws,
+                black_box(thetas.next()),
+                black_box(dth),
+                phi,
+                tau.as_mut(),
+            )
+        })
     });
     g.bench_function("inertia_rate", |b| {
-        b.iter(|| model.inertia_rate(&mut ws, black_box(th), black_box(dth), phi, m.as_mut()))
+        b.iter(|| {
+            model.inertia_rate(
+                &mut ws,
+                black_box(thetas.next()),
+                black_box(dth),
+                phi,
+                m.as_mut(),
+            )
+        })
     });
     g.finish();
 }

@@ -5,6 +5,8 @@
 //! the `λ_min(M̂)` diagnostic alone.
 #![allow(missing_docs)]
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
 use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits, Reference, SubTask};
@@ -50,6 +52,7 @@ fn bench_step<D: Dynamics, T: TaskMap, S: SubTask>(
     let dx_d = Col::from_fn(m, |i| 0.05 * (i as f64 + 1.0));
     let ddx_d = Col::from_fn(m, |i| -0.005 * i as f64);
     let mut dstate = vec![0.0; state.len()];
+    let mut thetas = common::Alternating::new(theta.as_ref());
     let mut group = c.benchmark_group(name);
     group.bench_function("Controller::step", |b| {
         b.iter(|| {
@@ -59,7 +62,7 @@ fn bench_step<D: Dynamics, T: TaskMap, S: SubTask>(
                 acceleration: ddx_d.as_ref(),
             };
             ctl.step(
-                black_box(theta.as_ref()),
+                black_box(thetas.next()),
                 black_box(dtheta.as_ref()),
                 reference,
                 black_box(&state),
@@ -79,7 +82,7 @@ fn bench_step<D: Dynamics, T: TaskMap, S: SubTask>(
                 .evaluate(
                     model,
                     &mut ws,
-                    black_box(theta.as_ref()),
+                    black_box(thetas.next()),
                     black_box(dtheta.as_ref()),
                     black_box(&state),
                 )

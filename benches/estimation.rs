@@ -4,6 +4,8 @@
 //! parameter count of a 7-DOF spatial chain (p = 77) with a certificate of the
 //! chain's shape (seven 4×4 blocks on a few parameters each, plus the arm's).
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::reborrow::ReborrowMut;
 use faer::{Col, ColMut, ColRef, Mat, MatMut};
@@ -218,12 +220,13 @@ fn bench_estimator<D: Dynamics>(
     }
     let tau = Col::<f64>::from_fn(n, |i| 0.2 * i as f64);
     let mut dstate = vec![0.0; state.len()];
+    let mut thetas = common::Alternating::new(th.as_ref());
     c.bench_function(&format!("{name}/evaluate+write_derivative"), |b| {
         b.iter(|| {
             est.evaluate(
                 model,
                 &mut ws,
-                black_box(th.as_ref()),
+                black_box(thetas.next()),
                 black_box(dth.as_ref()),
                 black_box(&state),
             )

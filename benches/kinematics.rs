@@ -3,6 +3,8 @@
 //! arm (n = 3, m = 2) and a 7-link arm with tip pose (m = 3).
 #![allow(non_snake_case, missing_docs)]
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
 use selfmotion_kinematics::{PlanarTask, PlanarTaskMap, Redundancy, TaskMap};
@@ -17,10 +19,11 @@ fn bench_arm(c: &mut Criterion, name: &str, lengths: &[f64], task: PlanarTask) {
     let mut x = Col::zeros(m);
     let mut J = Mat::zeros(m, n);
     let mut Jdot = Mat::zeros(m, n);
+    let mut thetas = common::Alternating::new(theta.as_ref());
     let mut group = c.benchmark_group(name);
     group.bench_function("task map x, J, Jdot", |b| {
         b.iter(|| {
-            let theta = black_box(theta.as_ref());
+            let theta = black_box(thetas.next());
             map.position(&mut ws, theta, x.as_mut()).unwrap();
             map.jacobian(&mut ws, theta, J.as_mut()).unwrap();
             map.jacobian_rate(&mut ws, theta, black_box(dtheta.as_ref()), Jdot.as_mut())

@@ -1,6 +1,8 @@
 //! Model-layer hot paths: the three regressors and M, for the paper's arm and
 //! a 7-link vertical planar arm.
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
 use selfmotion_model::{Dynamics, PaperArm, PlanarArm, PlanarLink, Plane};
@@ -14,12 +16,13 @@ fn bench_model<D: Dynamics>(c: &mut Criterion, name: &str, model: &D, phi: &Col<
     let v = Col::<f64>::from_fn(n, |i| 1.0 - 0.3 * i as f64);
     let mut y = Mat::<f64>::zeros(n, p);
     let mut m = Mat::<f64>::zeros(n, n);
+    let mut thetas = common::Alternating::new(th.as_ref());
     let mut g = c.benchmark_group(name);
     g.bench_function("inertia_regressor", |b| {
         b.iter(|| {
             model.inertia_regressor(
                 &mut ws,
-                black_box(th.as_ref()),
+                black_box(thetas.next()),
                 black_box(v.as_ref()),
                 y.as_mut(),
             )
@@ -29,7 +32,7 @@ fn bench_model<D: Dynamics>(c: &mut Criterion, name: &str, model: &D, phi: &Col<
         b.iter(|| {
             model.nonlinear_regressor(
                 &mut ws,
-                black_box(th.as_ref()),
+                black_box(thetas.next()),
                 black_box(dth.as_ref()),
                 y.as_mut(),
             )
@@ -39,7 +42,7 @@ fn bench_model<D: Dynamics>(c: &mut Criterion, name: &str, model: &D, phi: &Col<
         b.iter(|| {
             model.inertia_rate_regressor(
                 &mut ws,
-                black_box(th.as_ref()),
+                black_box(thetas.next()),
                 black_box(dth.as_ref()),
                 black_box(v.as_ref()),
                 y.as_mut(),
@@ -50,7 +53,7 @@ fn bench_model<D: Dynamics>(c: &mut Criterion, name: &str, model: &D, phi: &Col<
         b.iter(|| {
             model.inertia(
                 &mut ws,
-                black_box(th.as_ref()),
+                black_box(thetas.next()),
                 black_box(phi.as_ref()),
                 m.as_mut(),
             )

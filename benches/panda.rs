@@ -5,6 +5,8 @@
 //! benches/chain_kinematics.rs (task map and `Redundancy`).
 #![allow(missing_docs)]
 
+mod common;
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
 use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits, Reference};
@@ -26,6 +28,7 @@ fn panda(c: &mut Criterion) {
     let dtheta = Col::<f64>::from_fn(n, |i| 0.3 - 0.08 * i as f64);
     let phi = model.parameters();
     let mut tws = task.workspace();
+    let mut thetas = common::Alternating::new(theta.as_ref());
     let mut g = c.benchmark_group("panda n=7 p=77");
     // The admissible set at a quarter of the true parameters' H(φ) = 1/Σtr(B_k⁻¹).
     let certificate = model.inertia_certificate(0.1).unwrap();
@@ -75,7 +78,7 @@ fn panda(c: &mut Criterion) {
                 acceleration: ddx_d.as_ref(),
             };
             ctl.step(
-                black_box(theta.as_ref()),
+                black_box(thetas.next()),
                 dtheta.as_ref(),
                 reference,
                 &state,
@@ -94,7 +97,7 @@ fn panda(c: &mut Criterion) {
                 .evaluate(
                     &estimator_model,
                     &mut mws,
-                    black_box(theta.as_ref()),
+                    black_box(thetas.next()),
                     dtheta.as_ref(),
                     &state,
                 )
