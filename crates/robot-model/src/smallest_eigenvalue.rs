@@ -29,7 +29,8 @@
 //! the test point `hi − 2 ε ‖T‖_∞`; and a step from the left more than half
 //! the previous one (Laguerre converges only linearly to a multiple
 //! eigenvalue) is replaced by the bracket's midpoint. The iteration stops when a step from the
-//! left is below `4 ε ‖T‖_∞` or the bracket is that narrow.
+//! left is below `32 ε ‖T‖_∞` (its endpoint is then within rounding of
+//! λ_min) or the bracket is `4 ε ‖T‖_∞` narrow.
 //!
 //! **Accuracy.** The Householder reduction is backward stable and the Sturm
 //! recurrence is backward stable in `T` (Kahan), so the result is within a
@@ -300,7 +301,11 @@ impl SmallestEigenvalue {
             let denominator = if g >= 0.0 { g + root } else { g - root };
             let step = degree / denominator;
             let candidate = x - step;
-            if count == 0 && step.abs() <= tolerance {
+            // A step from the left of at most 8 tolerances lands, by cubic
+            // convergence, within rounding of λ_min (within a few steps'
+            // length near a multiple eigenvalue, where convergence is
+            // linear): the closed-form start of k ≤ 3 ends here at once.
+            if count == 0 && step.abs() <= 8.0 * tolerance {
                 return Ok(candidate.clamp(lo, hi));
             }
             // An iterate right of λ_min (rounding can put one there once
