@@ -10,7 +10,7 @@ use crate::projection::{AdmissibleSet, positive};
 use core::ops::Range;
 use faer::{Col, ColRef, Mat, MatMut, MatRef};
 use selfmotion_model::check::{check_col, check_mat, check_shape};
-use selfmotion_model::{Dynamics, dense};
+use selfmotion_model::Dynamics;
 
 /// Positions of the estimator's state in its flat slice, for `n` joints and
 /// `p` parameters: `[φ̂ (p), R = Γ⁻¹ (p×p, column-major), P (n×p,
@@ -93,14 +93,17 @@ pub struct Estimator {
     y_n: Mat<f64>,
     y_mdot: Mat<f64>,
     y_f: Mat<f64>,
-    p_dot: Mat<f64>,
+    /// `Ṗ`, n×p column-major without padding, so that it is copied into a
+    /// state derivative as one slice.
+    p_dot: Vec<f64>,
     m_hat: Mat<f64>,
     prediction: PredictionError,
     gain: Gain,
     raw_update: Col<f64>,
     phi_dot: Col<f64>,
     gamma_gradient: Col<f64>,
-    r_dot: Mat<f64>,
+    /// `Ṙ`, p×p column-major without padding (copied as one slice too).
+    r_dot: Vec<f64>,
     h: f64,
     projection_weight: f64,
     evaluated: bool,
@@ -149,14 +152,14 @@ impl Estimator {
             y_n: Mat::zeros(n, p),
             y_mdot: Mat::zeros(n, p),
             y_f: Mat::zeros(n, p),
-            p_dot: Mat::zeros(n, p),
+            p_dot: vec![0.0; n * p],
             m_hat: Mat::zeros(n, n),
             prediction: PredictionError::new(n, p),
             gain: Gain::new(p),
             raw_update: Col::zeros(p),
             phi_dot: Col::zeros(p),
             gamma_gradient: Col::zeros(p),
-            r_dot: Mat::zeros(p, p),
+            r_dot: vec![0.0; p * p],
             h: f64::NAN,
             projection_weight: 0.0,
             evaluated: false,
@@ -245,7 +248,7 @@ impl Estimator {
             self.y_f.as_ref(),
             self.y_mdot.as_ref(),
             self.y_n.as_ref(),
-            self.p_dot.as_mut(),
+            MatMut::from_column_major_slice_mut(&mut self.p_dot, self.layout.n, self.layout.p),
         );
         model.inertia(ws, theta, s.phi, self.m_hat.as_mut())?;
         self.prediction
@@ -270,7 +273,7 @@ impl Estimator {
             self.settings.update,
             self.prediction.w(),
             1.0 - self.projection_weight,
-            self.r_dot.as_mut(),
+            MatMut::from_column_major_slice_mut(&mut self.r_dot, self.layout.p, self.layout.p),
         );
         self.evaluated = true;
         Ok(())
@@ -305,18 +308,8 @@ impl Estimator {
         for (slot, i) in dstate[layout.parameters()].iter_mut().zip(0..layout.p) {
             *slot = self.phi_dot[i];
         }
-        dense::copy(
-            MatMut::from_column_major_slice_mut(
-                &mut dstate[layout.information()],
-                layout.p,
-                layout.p,
-            ),
-            self.r_dot.as_ref(),
-        )?;
-        dense::copy(
-            MatMut::from_column_major_slice_mut(&mut dstate[layout.filter()], layout.n, layout.p),
-            self.p_dot.as_ref(),
-        )?;
+        dstate[layout.information()].copy_from_slice(&self.r_dot);
+        dstate[layout.filter()].copy_from_slice(&self.p_dot);
         filtered_torque_rate(
             self.settings.alpha,
             &state[layout.filtered_torque()],
@@ -429,7 +422,7 @@ impl Estimator {
 
     /// Filter state rate `Ṗ` (n×p, per second) of the last evaluation (ERRATA E2).
     pub fn filter_state_rate(&self) -> MatRef<'_, f64> {
-        self.p_dot.as_ref()
+        MatRef::from_column_major_slice(&self.p_dot, self.layout.n, self.layout.p)
     }
 
     /// `M̂ = M(θ; φ̂)` (n×n) of the last evaluation.
@@ -464,7 +457,7 @@ impl Estimator {
 
     /// Information rate `Ṙ = d/dt Γ⁻¹` (p×p, symmetric): eq. (47) scaled by the projection.
     pub fn information_rate(&self) -> MatRef<'_, f64> {
-        self.r_dot.as_ref()
+        MatRef::from_column_major_slice(&self.r_dot, self.layout.p, self.layout.p)
     }
 
     /// Constraint value `h(φ̂) = (Σ_k tr B_k(φ̂)⁻¹)⁻¹ − μ` of the last evaluation
