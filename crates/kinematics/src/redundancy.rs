@@ -3,10 +3,10 @@
 //! `d/dt(J⁺J)` (eq. 13), with the singularity test of Remark 2.
 
 use crate::KinematicsError;
-use faer::{Col, Mat, MatMut, MatRef};
+use faer::{Mat, MatMut, MatRef};
 use selfmotion_model::check::check_mat;
 use selfmotion_model::dense;
-use selfmotion_model::symmetric_eigen::eigen_in_place;
+use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
 
 /// Preallocated redundancy resolution for an m×n Jacobian (`n > m ≥ 1`):
 /// [`Redundancy::update`] takes `(J, J̇)` and computes, without allocating,
@@ -33,10 +33,8 @@ pub struct Redundancy {
     sigma_min: f64,
     /// `JJᵀ`, then its Cholesky factor `L` (lower triangle), m×m.
     gram: Mat<f64>,
-    /// Copy of `JJᵀ` consumed by the eigenvalue routine, m×m.
-    eigen_scratch: Mat<f64>,
-    /// Eigenvalues of `JJᵀ`, ascending, m.
-    eigenvalues: Col<f64>,
+    /// `λ_min(JJᵀ)` alone (closed-form start up to m = 3).
+    smallest: SmallestEigenvalue,
     /// m×m scratch: `J J̇ᵀ`, then `J̇ J⁺`.
     small: Mat<f64>,
     /// m×n scratch: right-hand sides solved with `JJᵀ`.
@@ -71,8 +69,7 @@ impl Redundancy {
             jacobian_rate: Mat::zeros(m, n),
             sigma_min: 0.0,
             gram: Mat::zeros(m, m),
-            eigen_scratch: Mat::zeros(m, m),
-            eigenvalues: Col::zeros(m),
+            smallest: SmallestEigenvalue::new(m),
             small: Mat::zeros(m, m),
             solved: Mat::zeros(m, n),
             projected_rate_t: Mat::zeros(n, m),
@@ -105,7 +102,7 @@ impl Redundancy {
     /// [`Redundancy::update_projection`] computes, then the two rates.
     ///
     /// With `A = JJᵀ = L Lᵀ` (Cholesky, never an explicit inverse):
-    /// - `σ_min(J) = sqrt(λ_min(A))` (Jacobi eigenvalues of the m×m `A`),
+    /// - `σ_min(J) = sqrt(λ_min(A))` ([`SmallestEigenvalue`] of the m×m `A`),
     ///   tested against `δ` (Remark 2, ERRATA E7) before any solve, so every
     ///   Cholesky pivot is at least `δ`;
     /// - `J⁺ = Jᵀ A⁻¹` (eq. 5), as the transpose of the solution of `A X = J`;
@@ -126,7 +123,7 @@ impl Redundancy {
     /// # Errors
     /// [`KinematicsError::InvalidBound`] unless `δ` is finite and > 0;
     /// [`KinematicsError::Argument`] for wrong sizes or non-finite entries (or
-    /// if the Jacobi eigenvalues of `JJᵀ` do not converge);
+    /// if the smallest eigenvalue of `JJᵀ` does not converge);
     /// [`KinematicsError::Singular`] naming `σ_min(J)` and `δ` when
     /// `σ_min(J) < δ`. On error nothing is changed.
     pub fn update(
@@ -163,9 +160,7 @@ impl Redundancy {
 
         // Singularity test on A = JJᵀ, before anything is overwritten but A.
         product(self.gram.as_mut(), false, J, J.transpose(), 1.0);
-        dense::copy(self.eigen_scratch.as_mut(), self.gram.as_ref())?;
-        eigen_in_place(self.eigen_scratch.as_mut(), self.eigenvalues.as_mut(), None)?;
-        let lambda_min = self.eigenvalues[0];
+        let lambda_min = self.smallest.compute(self.gram.as_ref())?;
         let sigma_min = lambda_min.max(0.0).sqrt();
         if sigma_min < delta {
             return Err(KinematicsError::Singular { sigma_min, delta });
