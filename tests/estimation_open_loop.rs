@@ -1,7 +1,6 @@
 //! The estimator integrated alongside the paper's arm driven open loop by a
 //! smooth exciting torque: (A3), (C3), convergence, and the projection.
 #![allow(non_snake_case)]
-#![allow(clippy::let_unit_value)] // PaperArm's workspace is `()`
 
 use faer::linalg::solvers::Solve;
 use faer::{Col, ColRef, Mat, MatRef, Side};

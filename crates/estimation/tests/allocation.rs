@@ -1,6 +1,4 @@
 //! `evaluate` and `write_derivative` allocate nothing after construction.
-// The paper arm's workspace is `()`; the tests keep the generic `ws` pattern.
-#![allow(clippy::let_unit_value)]
 
 mod common;
 

@@ -1,7 +1,5 @@
 //! Misuse and failure cases return `EstimationError`, never panic.
 #![allow(non_snake_case)]
-// The paper arm's workspace is `()`; the tests keep the generic `ws` pattern.
-#![allow(clippy::let_unit_value)]
 
 mod common;
 

@@ -1,7 +1,5 @@
 //! Eq. (31) in ERRATA E2's form: `Y_f(t0) = 0` and `Ẏ_f = −αY_f + αY(θ,θ̇,θ̈)`.
 #![allow(non_snake_case)]
-// The paper arm's workspace is `()`; the tests keep the generic `ws` pattern.
-#![allow(clippy::let_unit_value)]
 
 mod common;
 

@@ -1,7 +1,5 @@
 //! Eqs. (46)–(47): `φ̂̇ = Γ Wᵀz` with `Γ = R⁻¹`, `Ṙ = WᵀW`; the gradient law; `R(t0) = Γ(t0)⁻¹`.
 #![allow(non_snake_case)]
-// The paper arm's workspace is `()`; the tests keep the generic `ws` pattern.
-#![allow(clippy::let_unit_value)]
 
 mod common;
 

@@ -1,7 +1,5 @@
 //! Eq. (33): `z = M̂⁻¹(τ_f − Y_f φ̂)` and `W = M̂⁻¹Y_f`, against faer's dense inverse.
 #![allow(non_snake_case)]
-// The paper arm's workspace is `()`; the tests keep the generic `ws` pattern.
-#![allow(clippy::let_unit_value)]
 
 mod common;
 

@@ -1,7 +1,5 @@
 //! The admissible set and the smooth projection (Remark 4, ERRATA E6).
 #![allow(non_snake_case)]
-// The paper arm's workspace is `()`; the tests keep the generic `ws` pattern.
-#![allow(clippy::let_unit_value)]
 
 mod common;
 
