@@ -42,12 +42,10 @@ fn check_col_general(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Resu
     // Fast path: one branch-free pass (`0·x` is 0 for finite x and NaN for
     // NaN or ±∞, so the sum is 0 exactly when every entry is finite), in eight
     // independent lanes so that the adds vectorize instead of waiting on each
-    // other (short vectors, the joint states, are summed directly); the
-    // index of the offending entry is searched only on failure.
+    // other (short contiguous vectors, the joint states, pass in
+    // `check_col` itself); the index of the offending entry is searched only
+    // on failure.
     let probe: f64 = match v.try_as_col_major() {
-        Some(contiguous) if contiguous.nrows() < 8 => {
-            contiguous.as_slice().iter().map(|x| x * 0.0).sum()
-        }
         Some(contiguous) => {
             let slice = contiguous.as_slice();
             let mut lanes = [0.0_f64; 8];
