@@ -5,6 +5,7 @@ use crate::{KinematicsError, TaskMap};
 use faer::{ColMut, ColRef, MatMut};
 use selfmotion_model::ModelError;
 use selfmotion_model::check::{check_col, check_shape};
+use selfmotion_model::joint_key::JointKey;
 
 /// Which task coordinates a [`PlanarTaskMap`] returns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,9 +48,8 @@ pub struct PlanarTaskMap {
 /// `x`, `J` and `J̇` at one `θ`.
 #[derive(Debug, Clone)]
 pub struct PlanarWorkspace {
-    /// `θ` of `cos` and `sin`, as bits, once `cached`.
-    theta: Vec<u64>,
-    cached: bool,
+    /// The `θ` of `cos` and `sin`.
+    key: JointKey,
     cos: Vec<f64>,
     sin: Vec<f64>,
     u_sum: Vec<f64>,
@@ -102,17 +102,14 @@ impl PlanarTaskMap {
     /// Fills `ws.cos`, `ws.sin` with `cos αₖ`, `sin αₖ` of the cumulative
     /// angles, unless they hold those of this `θ` already.
     fn cumulative_angles(&self, ws: &mut PlanarWorkspace, theta: ColRef<'_, f64>) {
-        let n = self.lengths.len();
-        if ws.cached && (0..n).all(|k| ws.theta[k] == theta[k].to_bits()) {
+        if ws.key.same_as_last(theta) {
             return;
         }
         let mut alpha = 0.0;
-        for k in 0..n {
+        for k in 0..self.lengths.len() {
             alpha += theta[k];
             (ws.sin[k], ws.cos[k]) = alpha.sin_cos();
-            ws.theta[k] = theta[k].to_bits();
         }
-        ws.cached = true;
     }
 
     /// Writes `out[k] = u₁ + … + u_{k+1}`: the rate of `αₖ` along `u`.
@@ -177,8 +174,7 @@ impl TaskMap for PlanarTaskMap {
     fn workspace(&self) -> PlanarWorkspace {
         let n = self.lengths.len();
         PlanarWorkspace {
-            theta: vec![0; n],
-            cached: false,
+            key: JointKey::new(n),
             cos: vec![0.0; n],
             sin: vec![0.0; n],
             u_sum: vec![0.0; n],

@@ -30,8 +30,8 @@
 //! Shared numerical building blocks, used by the upper layers and public for
 //! downstream code: [`check`] (argument checks), [`dense`] (small dense
 //! kernels without faer's per-call cost), [`symmetric_eigen`] (small
-//! symmetric eigen-decompositions) and [`smallest_eigenvalue`] (`λ_min`
-//! alone).
+//! symmetric eigen-decompositions), [`smallest_eigenvalue`] (`λ_min`
+//! alone) and [`joint_key`] (the key of the workspaces' per-`θ` caches).
 //!
 //! # Example
 //! Build the paper's arm, evaluate `M` and the regressor, and check eq. (3),
@@ -76,6 +76,7 @@ pub mod check;
 pub mod dense;
 mod dynamics;
 mod error;
+pub mod joint_key;
 mod paper_arm;
 mod planar_arm;
 pub mod smallest_eigenvalue;

@@ -8,6 +8,7 @@
 
 use crate::absolute_angles::min_singular_value_squared;
 use crate::check::{check_col, check_shape};
+use crate::joint_key::JointKey;
 use crate::{Dynamics, InertiaCertificate, ModelError, PlanarArm, PlanarLink, Plane};
 use faer::reborrow::ReborrowMut;
 use faer::{Col, ColMut, ColRef, MatMut};
@@ -326,21 +327,19 @@ fn parameters(phi: ColRef<'_, f64>) -> Result<[f64; PaperArm::NUM_PARAMETERS], M
 /// while the same `θ` (bit for bit) comes back. A controller step evaluates
 /// the model six times at one `θ` (three regressors, `M̂`, `M(θ; φ̂̇)`, `Ṁ`),
 /// and the 18 sine-cosine pairs were a tenth of the paper arm's step.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct PaperArmWorkspace {
-    /// `θ` of `trig`, as bits; `None` before the first evaluation.
-    theta: Option<[u64; 3]>,
+    /// The `θ` of `trig`.
+    key: JointKey,
     trig: Trig,
 }
 
 impl PaperArmWorkspace {
     /// The trigonometric terms at `θ`, computed unless they are those of the last call.
     fn trig(&mut self, theta: ColRef<'_, f64>) -> Result<Trig, ModelError> {
-        let theta = joint("theta", theta)?;
-        let bits = theta.map(f64::to_bits);
-        if self.theta != Some(bits) {
-            self.trig = Trig::new(theta);
-            self.theta = Some(bits);
+        let values = joint("theta", theta)?;
+        if !self.key.same_as_last(theta) {
+            self.trig = Trig::new(values);
         }
         Ok(self.trig)
     }
@@ -359,7 +358,10 @@ impl Dynamics for PaperArm {
     }
 
     fn workspace(&self) -> PaperArmWorkspace {
-        PaperArmWorkspace::default()
+        PaperArmWorkspace {
+            key: JointKey::new(3),
+            trig: Trig::default(),
+        }
     }
 
     /// `∂(M(θ;φ) v)/∂φ` in closed form from eq. (68) (E1 corrected).

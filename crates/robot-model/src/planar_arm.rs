@@ -6,6 +6,7 @@ use crate::absolute_angles::{
     congruence, min_singular_value_squared, prefix_sum, suffix_sum, suffix_sum_columns,
 };
 use crate::check::{check_col, check_shape};
+use crate::joint_key::JointKey;
 use crate::{Dynamics, InertiaCertificate, ModelError};
 use faer::reborrow::ReborrowMut;
 use faer::{Col, ColMut, ColRef, Mat, MatMut};
@@ -85,9 +86,8 @@ pub struct PlanarArm {
 /// step evaluates the model six times at one `θ`.
 #[derive(Debug, Clone)]
 pub struct PlanarArmWorkspace {
-    /// `θ` of `cos_q` and `sin_q`, as bits, once `cached`.
-    theta: Vec<u64>,
-    cached: bool,
+    /// The `θ` of `cos_q` and `sin_q`.
+    key: JointKey,
     cos_q: Vec<f64>,
     sin_q: Vec<f64>,
     omega: Vec<f64>,
@@ -327,14 +327,11 @@ impl PlanarArmWorkspace {
     /// Stores `q = Tθ` (as cos, sin; kept if `θ` is the last one) and, if
     /// given, `ω = Tθ̇`.
     fn load(&mut self, theta: ColRef<'_, f64>, dtheta: Option<ColRef<'_, f64>>) {
-        let n = self.theta.len();
-        if !(self.cached && (0..n).all(|j| self.theta[j] == theta[j].to_bits())) {
+        if !self.key.same_as_last(theta) {
             prefix_sum(theta, &mut self.u);
             for (j, q) in self.u.iter().enumerate() {
                 (self.sin_q[j], self.cos_q[j]) = q.sin_cos();
-                self.theta[j] = theta[j].to_bits();
             }
-            self.cached = true;
         }
         if let Some(dtheta) = dtheta {
             prefix_sum(dtheta, &mut self.omega);
@@ -388,8 +385,7 @@ impl Dynamics for PlanarArm {
     fn workspace(&self) -> PlanarArmWorkspace {
         let n = self.dof();
         PlanarArmWorkspace {
-            theta: vec![0; n],
-            cached: false,
+            key: JointKey::new(n),
             cos_q: vec![0.0; n],
             sin_q: vec![0.0; n],
             omega: vec![0.0; n],
