@@ -274,7 +274,7 @@ impl Estimator {
             self.prediction.w(),
             1.0 - self.projection_weight,
             MatMut::from_column_major_slice_mut(&mut self.r_dot, self.layout.p, self.layout.p),
-        );
+        )?;
         self.evaluated = true;
         Ok(())
     }

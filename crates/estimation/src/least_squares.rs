@@ -30,6 +30,7 @@ use faer::linalg::matmul::matmul;
 use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::reborrow::ReborrowMut;
 use faer::{Accum, ColMut, ColRef, MatMut, MatRef, Par};
+use selfmotion_model::check::check_shape;
 use selfmotion_model::dense;
 
 /// The parameter update law.
@@ -147,24 +148,34 @@ pub(crate) fn regressor_times_error(
 
 /// Information rate, eq. (47), scaled by `weight ∈ [0, 1]` (the projection's
 /// share, `1` when it does not act): `Ṙ = weight · Wᵀ W` for least squares, `0`
-/// for the gradient law. The lower triangle comes from one matrix product
-/// (faer's kernels: at p = 77 the entry-by-entry dot products of length n took
-/// a fifth of a controller step; up to p = 24 the full product, above only its
-/// lower triangle, p²n/2 flops: 70k against 61k instructions at p = 77) and is
-/// mirrored, so that `Ṙ` is exactly symmetric. With `weight = 0` (φ̂ on the admissible set's
-/// boundary, `h ≤ 0`) `Ṙ = 0` is written without the product: in the Panda
-/// demo that is most right-hand-side evaluations, 2.2 µs each.
+/// for the gradient law, exactly symmetric. Up to [`GRAM_DIM`] parameters by
+/// [`dense::gram`]'s column dot products (the paper arm's 3×9 `W`: 0.7k
+/// against 2.6k instructions for faer's product and the mirroring); above,
+/// by faer's product, full up to [`FULL_PRODUCT_DIM`] and lower-triangular
+/// beyond (at p = 77 entry-by-entry dot products of length n took a fifth of
+/// a controller step; p²n/2 flops, 61k instructions against 70k for the full
+/// product), mirrored. With
+/// `weight = 0` (φ̂ on the admissible set's boundary, `h ≤ 0`) `Ṙ = 0` is
+/// written without the product: in the Panda demo that is most
+/// right-hand-side evaluations, 2.2 µs each.
+///
+/// # Errors
+/// `r_dot` not p×p.
 pub(crate) fn information_rate(
     update: Update,
     w: MatRef<'_, f64>,
     weight: f64,
     mut r_dot: MatMut<'_, f64>,
-) {
+) -> Result<(), EstimationError> {
     if update == Update::Gradient || weight == 0.0 {
         r_dot.fill(0.0);
-        return;
+        return Ok(());
     }
     let p = w.ncols();
+    if p <= GRAM_DIM {
+        return Ok(dense::gram(r_dot, weight, w)?);
+    }
+    check_shape("information rate", r_dot.nrows(), r_dot.ncols(), p, p)?;
     if p <= FULL_PRODUCT_DIM {
         matmul(
             r_dot.rb_mut(),
@@ -196,8 +207,15 @@ pub(crate) fn information_rate(
             *upper = lower;
         }
     }
+    Ok(())
 }
 
-/// Largest `p` for which [`information_rate`] forms the full `WᵀW` (faer's
-/// small-matrix kernels); above, only its lower triangle (half the flops).
+/// Largest `p` for which [`information_rate`] uses [`dense::gram`] (measured
+/// crossover with faer's product: p = 12 to 16 for n = 2 to 7).
+const GRAM_DIM: usize = 12;
+
+/// Largest `p` for which [`information_rate`] forms the full `WᵀW` by faer's
+/// product; above, only its lower triangle (half the flops). faer's
+/// triangular product is the slower one at p = 21 (the 7-link step: 10.3
+/// against 7.5 µs).
 const FULL_PRODUCT_DIM: usize = 24;

@@ -1,5 +1,6 @@
 //! Small dense kernels for per-step hot paths: copying a matrix, a
-//! matrix-vector product, and a Cholesky factorization and its solve, by
+//! matrix-vector product, a Gram matrix `AᵀA`, and a Cholesky factorization
+//! and its solve, by
 //! plain loops (over contiguous columns where the storage allows).
 //!
 //! faer's general routines carry a fixed cost per call (shape dispatch, SIMD
@@ -348,6 +349,59 @@ fn dot_fixed<const N: usize>(a: &[f64], b: &[f64]) -> f64 {
     s
 }
 
+/// The dot product `Σ a_i b_i` of slices of length `n`, summed from 0 in
+/// order: [`dot_fixed`] where unrolled, the iterator sum otherwise (the same
+/// bits).
+fn dot_of_length(n: usize) -> fn(&[f64], &[f64]) -> f64 {
+    match n {
+        2 => dot_fixed::<2>,
+        3 => dot_fixed::<3>,
+        6 => dot_fixed::<6>,
+        7 => dot_fixed::<7>,
+        _ => |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum(),
+    }
+}
+
+/// The Gram matrix `out ← α AᵀA` (A n×p, out p×p), exactly symmetric: each
+/// entry of the lower triangle is `α` times the dot product of two columns
+/// of `A` (summed from the first row, in order) and is written to both
+/// triangles. The information rate `Ṙ = WᵀW` of the paper's eq. (47) is
+/// this product.
+///
+/// Meant for the sizes of a controller step's small products (the paper
+/// arm's 3×9 `W`: a fifth of the instructions of faer's general product and
+/// its mirroring); faer's triangular product is the tool for large `p`.
+///
+/// # Errors
+/// [`ModelError::Dimension`] if `out` is not p×p.
+pub fn gram(mut out: MatMut<'_, f64>, alpha: f64, a: MatRef<'_, f64>) -> Result<(), ModelError> {
+    let (n, p) = (a.nrows(), a.ncols());
+    check_shape("gram out", out.nrows(), out.ncols(), p, p)?;
+    if let Some(a) = a.try_as_col_major() {
+        let dot = dot_of_length(n);
+        for j in 0..p {
+            let cj = a.col(j).as_slice();
+            for i in j..p {
+                let s = alpha * dot(a.col(i).as_slice(), cj);
+                out[(i, j)] = s;
+                out[(j, i)] = s;
+            }
+        }
+        return Ok(());
+    }
+    for j in 0..p {
+        for i in j..p {
+            let mut s = 0.0;
+            for k in 0..n {
+                s += a[(k, i)] * a[(k, j)];
+            }
+            out[(i, j)] = alpha * s;
+            out[(j, i)] = alpha * s;
+        }
+    }
+    Ok(())
+}
+
 /// `out ← β out + α A x` (A m×n, x n, out m). With `β = 0` the old `out` is
 /// not read (it may hold NaN). A column-major `A` is traversed by columns
 /// (axpy), a row-major one (the transpose of a column-major matrix, such as
@@ -400,13 +454,7 @@ pub fn gemv(
             return Ok(());
         }
         if let Some(at) = a.transpose().try_as_col_major() {
-            let dot = match n {
-                2 => dot_fixed::<2>,
-                3 => dot_fixed::<3>,
-                6 => dot_fixed::<6>,
-                7 => dot_fixed::<7>,
-                _ => |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum(),
-            };
+            let dot = dot_of_length(n);
             for (v, row) in o.iter_mut().zip(at.col_iter()) {
                 *v = blend(*v, dot(row.as_slice(), xs));
             }

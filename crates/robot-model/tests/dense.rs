@@ -1,11 +1,11 @@
-//! The dense kernels against faer: copies and products on every stride
+//! The dense kernels against faer: copies, products and Gram matrices on every stride
 //! pattern, Cholesky solves on column-major and strided views, and their
 //! errors.
 
 use faer::{Col, Mat, Side};
 use proptest::prelude::*;
 use selfmotion_model::ModelError;
-use selfmotion_model::dense::{cholesky_in_place, cholesky_solve_in_place, copy, gemv};
+use selfmotion_model::dense::{cholesky_in_place, cholesky_solve_in_place, copy, gemv, gram};
 
 /// A random SPD k×k matrix (k from 1 to 24) and a k×r right-hand side.
 fn spd_and_rhs() -> impl Strategy<Value = (Mat<f64>, Mat<f64>)> {
@@ -155,6 +155,31 @@ proptest! {
     }
 }
 
+proptest! {
+    /// `α AᵀA` against faer's product for A column-major (the unrolled dot
+    /// products of 2, 3, 6 and 7 rows and the general one), row-major and
+    /// with a negative row stride, into contiguous and transposed output;
+    /// exactly symmetric, every entry of `out` overwritten (NaN before).
+    #[test]
+    fn gram_matches_faer((a, _, _) in product_operands(), alpha in -2.0f64..2.0) {
+        let p = a.ncols();
+        let expected = a.transpose() * &a * alpha;
+        let tol = 1e-14 * (1.0 + a.norm_max() * a.norm_max()) * a.nrows() as f64;
+        let a_t = a.transpose().to_owned();
+        let a_rev = a.as_ref().reverse_rows().to_owned();
+        let views = [a.as_ref(), a_t.transpose(), a_rev.as_ref().reverse_rows()];
+        for (k, view) in views.into_iter().enumerate() {
+            let mut out = Mat::from_fn(p, p, |_, _| f64::NAN);
+            gram(out.as_mut(), alpha, view).unwrap();
+            prop_assert!((&out - &expected).norm_max() <= tol, "view {k}: {:e}", (&out - &expected).norm_max());
+            prop_assert_eq!(&out, &out.transpose().to_owned(), "view {}: not symmetric", k);
+            let mut out_t = Mat::from_fn(p, p, |_, _| f64::NAN);
+            gram(out_t.as_mut().transpose_mut(), alpha, view).unwrap();
+            prop_assert_eq!(&out_t, &out, "view {}: transposed output", k);
+        }
+    }
+}
+
 #[test]
 fn errors_name_the_argument() {
     let l = Mat::<f64>::identity(3, 3);
@@ -229,6 +254,14 @@ fn errors_name_the_argument() {
             ..
         })
     ));
+    let mut square = Mat::<f64>::zeros(2, 2);
+    assert!(matches!(
+        gram(square.as_mut(), 1.0, a.as_ref()),
+        Err(ModelError::Dimension {
+            what: "gram out",
+            ..
+        })
+    ));
     let mut dst = Mat::<f64>::zeros(2, 3);
     assert!(matches!(
         copy(dst.as_mut(), Mat::<f64>::zeros(3, 2).as_ref()),
@@ -252,6 +285,8 @@ fn kernels_do_not_allocate() {
         cholesky_in_place(dst.as_mut()).unwrap();
         copy(dst.as_mut().transpose_mut(), a.as_ref()).unwrap();
         gemv(out.as_mut(), 0.5, a.as_ref(), x.as_ref(), 2.0).unwrap();
+        gram(dst.as_mut(), 0.5, b.as_ref()).unwrap_err();
+        gram(dst.as_mut().submatrix_mut(0, 0, 4, 4), 0.5, b.as_ref()).unwrap();
     });
     assert_eq!(info.count_total, 0);
 }
