@@ -79,13 +79,13 @@ impl SpdFactor {
         a: MatRef<'_, f64>,
         what: &'static str,
     ) -> Result<(), NotPositiveDefinite> {
-        self.l.copy_from(a);
         let outcome = if self.l.nrows() <= SMALL_DIM {
-            dense::cholesky_in_place(self.l.as_mut()).map_err(|e| match e {
+            dense::cholesky_into(self.l.as_mut(), a).map_err(|e| match e {
                 ModelError::NotPositiveDefinite { pivot, .. } => pivot,
                 _ => 0,
             })
         } else {
+            self.l.copy_from(a);
             let stack = MemStack::new(&mut self.buf);
             llt::factor::cholesky_in_place(
                 self.l.as_mut(),

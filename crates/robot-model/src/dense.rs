@@ -33,6 +33,24 @@ use crate::check::check_shape;
 use faer::reborrow::ReborrowMut;
 use faer::{ColMut, ColRef, MatMut, MatRef};
 
+/// `Some(f::<k>(args))` for the sizes `k` = 2 to 9 that have a register-held
+/// kernel, `None` for the others.
+macro_rules! fixed_size {
+    ($k:expr, $f:ident($($arg:expr),*)) => {
+        match $k {
+            2 => Some($f::<2>($($arg),*)),
+            3 => Some($f::<3>($($arg),*)),
+            4 => Some($f::<4>($($arg),*)),
+            5 => Some($f::<5>($($arg),*)),
+            6 => Some($f::<6>($($arg),*)),
+            7 => Some($f::<7>($($arg),*)),
+            8 => Some($f::<8>($($arg),*)),
+            9 => Some($f::<9>($($arg),*)),
+            _ => None,
+        }
+    };
+}
+
 /// Overwrites `dst` with `src` (same shape, any strides); columns are copied as
 /// slices when both are column-major.
 ///
@@ -128,16 +146,8 @@ fn cholesky_columns(
     mut a: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
 ) -> Result<(), ModelError> {
     let k = a.nrows();
-    match k {
-        2 => return cholesky_fixed::<2>(a),
-        3 => return cholesky_fixed::<3>(a),
-        4 => return cholesky_fixed::<4>(a),
-        5 => return cholesky_fixed::<5>(a),
-        6 => return cholesky_fixed::<6>(a),
-        7 => return cholesky_fixed::<7>(a),
-        8 => return cholesky_fixed::<8>(a),
-        9 => return cholesky_fixed::<9>(a),
-        _ => {}
+    if let Some(outcome) = fixed_size!(k, cholesky_fixed(a.rb_mut())) {
+        return outcome;
     }
     for j in 0..k {
         let (done, mut rest) = a.rb_mut().split_at_col_mut(j);
@@ -166,10 +176,48 @@ fn cholesky_columns(
 fn cholesky_fixed<const K: usize>(
     mut a: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
 ) -> Result<(), ModelError> {
+    let mut l = load_lower::<K>(a.as_ref());
+    factor_fixed(&mut l)?;
+    store_lower(&l, a.rb_mut());
+    Ok(())
+}
+
+/// [`cholesky_fixed`] from `a` into `out`.
+fn cholesky_fixed_into<const K: usize>(
+    a: MatRef<'_, f64, usize, usize, faer::ContiguousFwd>,
+    out: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
+) -> Result<(), ModelError> {
+    let mut l = load_lower::<K>(a);
+    factor_fixed(&mut l)?;
+    store_lower(&l, out);
+    Ok(())
+}
+
+/// The lower triangle of a column-major `K`×`K` matrix, by columns (the
+/// strict upper triangle of the array is zero).
+fn load_lower<const K: usize>(
+    a: MatRef<'_, f64, usize, usize, faer::ContiguousFwd>,
+) -> [[f64; K]; K] {
     let mut l = [[0.0_f64; K]; K];
     for (j, column) in l.iter_mut().enumerate() {
-        column[j..].copy_from_slice(&a.as_ref().col(j).as_slice()[j..K]);
+        column[j..].copy_from_slice(&a.col(j).as_slice()[j..K]);
     }
+    l
+}
+
+/// Writes the lower triangle of `l` (by columns) into `a`'s.
+fn store_lower<const K: usize>(
+    l: &[[f64; K]; K],
+    mut a: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
+) {
+    for (j, column) in l.iter().enumerate() {
+        a.rb_mut().col_mut(j).as_slice_mut()[j..K].copy_from_slice(&column[j..]);
+    }
+}
+
+/// The left-looking recurrence of [`cholesky_columns`] on an array of
+/// columns.
+fn factor_fixed<const K: usize>(l: &mut [[f64; K]; K]) -> Result<(), ModelError> {
     for j in 0..K {
         for p in 0..j {
             let ljp = l[p][j];
@@ -184,10 +232,35 @@ fn cholesky_fixed<const K: usize>(
             l[j][i] *= inverse;
         }
     }
-    for (j, column) in l.iter().enumerate() {
-        a.rb_mut().col_mut(j).as_slice_mut()[j..K].copy_from_slice(&column[j..]);
-    }
     Ok(())
+}
+
+/// Writes the Cholesky factor `L` of the symmetric positive definite `a`
+/// (k×k, only its lower triangle read) into the lower triangle of `l` (k×k;
+/// its strict upper triangle is left as it was): [`cholesky_in_place`] on a
+/// copy, with the same bits, without copying the whole matrix first (for
+/// 2–9 rows, column-major, `a` is read straight into the registers of the
+/// factorization).
+///
+/// # Errors
+/// [`ModelError::Dimension`] for a non-square `a` or an `l` of another shape;
+/// [`ModelError::NotPositiveDefinite`] with the failed pivot (then `l` holds
+/// a partial factor, or for 2–9 rows is left as it was).
+pub fn cholesky_into(mut l: MatMut<'_, f64>, a: MatRef<'_, f64>) -> Result<(), ModelError> {
+    let k = a.nrows();
+    check_shape("Cholesky input", k, a.ncols(), k, k)?;
+    check_shape("Cholesky factor", l.nrows(), l.ncols(), k, k)?;
+    if let (Some(a), Some(mut out)) = (a.try_as_col_major(), l.rb_mut().try_as_col_major_mut()) {
+        if let Some(outcome) = fixed_size!(k, cholesky_fixed_into(a, out.rb_mut())) {
+            return outcome;
+        }
+    }
+    for j in 0..k {
+        for i in j..k {
+            l[(i, j)] = a[(i, j)];
+        }
+    }
+    cholesky_in_place(l)
 }
 
 /// The substitutions of [`cholesky_solve_in_place`] on column-major storage,
@@ -225,10 +298,7 @@ fn solve_fixed<const K: usize>(
     l: MatRef<'_, f64, usize, usize, faer::ContiguousFwd>,
     mut b: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
 ) {
-    let mut lc = [[0.0_f64; K]; K];
-    for (j, column) in lc.iter_mut().enumerate() {
-        column[j..].copy_from_slice(&l.col(j).as_slice()[j..K]);
-    }
+    let lc = load_lower::<K>(l);
     for c in 0..b.ncols() {
         let slot = &mut b.rb_mut().col_mut(c).as_slice_mut()[..K];
         let mut x = [0.0_f64; K];
@@ -282,17 +352,9 @@ pub fn cholesky_solve_in_place(
             });
         }
     }
-    if let (Some(l), Some(b)) = (l.try_as_col_major(), rhs.rb_mut().try_as_col_major_mut()) {
-        match k {
-            2 => solve_fixed::<2>(l, b),
-            3 => solve_fixed::<3>(l, b),
-            4 => solve_fixed::<4>(l, b),
-            5 => solve_fixed::<5>(l, b),
-            6 => solve_fixed::<6>(l, b),
-            7 => solve_fixed::<7>(l, b),
-            8 => solve_fixed::<8>(l, b),
-            9 => solve_fixed::<9>(l, b),
-            _ => solve_columns(l, b),
+    if let (Some(l), Some(mut b)) = (l.try_as_col_major(), rhs.rb_mut().try_as_col_major_mut()) {
+        if fixed_size!(k, solve_fixed(l, b.rb_mut())).is_none() {
+            solve_columns(l, b);
         }
         return Ok(());
     }

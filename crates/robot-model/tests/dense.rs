@@ -5,7 +5,9 @@
 use faer::{Col, Mat, Side};
 use proptest::prelude::*;
 use selfmotion_model::ModelError;
-use selfmotion_model::dense::{cholesky_in_place, cholesky_solve_in_place, copy, gemv, gram};
+use selfmotion_model::dense::{
+    cholesky_in_place, cholesky_into, cholesky_solve_in_place, copy, gemv, gram,
+};
 
 /// A random SPD k×k matrix (k from 1 to 24) and a k×r right-hand side.
 fn spd_and_rhs() -> impl Strategy<Value = (Mat<f64>, Mat<f64>)> {
@@ -73,7 +75,25 @@ proptest! {
 
         let mut l_t = a.transpose().to_owned();
         cholesky_in_place(l_t.as_mut().transpose_mut()).unwrap();
-        prop_assert_eq!(l_t.transpose().to_owned(), l);
+        prop_assert_eq!(l_t.transpose().to_owned(), l.clone());
+
+        // Into a separate matrix: the same bits in the lower triangle, from
+        // column-major and transposed input into column-major and transposed
+        // output; the strict upper triangle of the output is not written.
+        let a_t = a.transpose().to_owned();
+        for (k_in, input) in [a.as_ref(), a_t.transpose()].into_iter().enumerate() {
+            let mut out = Mat::from_fn(k, k, |_, _| -7.0);
+            cholesky_into(out.as_mut(), input).unwrap();
+            let mut out_t = Mat::from_fn(k, k, |_, _| -7.0);
+            cholesky_into(out_t.as_mut().transpose_mut(), input).unwrap();
+            for j in 0..k {
+                for i in 0..k {
+                    let expected = if i >= j { l[(i, j)] } else { -7.0 };
+                    prop_assert_eq!(out[(i, j)], expected, "input {}", k_in);
+                    prop_assert_eq!(out_t[(j, i)], expected, "input {}, transposed output", k_in);
+                }
+            }
+        }
     }
 
     /// The upper triangle of the factor is never read.
@@ -228,6 +248,32 @@ fn errors_name_the_argument() {
         cholesky_in_place(Mat::<f64>::zeros(2, 3).as_mut()),
         Err(ModelError::Dimension { .. })
     ));
+    for k in [2, 3, 12] {
+        let mut indefinite = Mat::<f64>::identity(k, k);
+        indefinite[(1, 1)] = -1.0;
+        let mut out = Mat::<f64>::zeros(k, k);
+        assert!(matches!(
+            cholesky_into(out.as_mut(), indefinite.as_ref()),
+            Err(ModelError::NotPositiveDefinite { pivot: 1, .. })
+        ));
+        assert!(matches!(
+            cholesky_into(Mat::<f64>::zeros(k + 1, k).as_mut(), indefinite.as_ref()),
+            Err(ModelError::Dimension {
+                what: "Cholesky factor",
+                ..
+            })
+        ));
+    }
+    assert!(matches!(
+        cholesky_into(
+            Mat::<f64>::zeros(2, 2).as_mut(),
+            Mat::<f64>::zeros(2, 3).as_ref()
+        ),
+        Err(ModelError::Dimension {
+            what: "Cholesky input",
+            ..
+        })
+    ));
     let a = Mat::<f64>::zeros(2, 3);
     let mut out = Col::<f64>::zeros(2);
     assert!(matches!(
@@ -283,6 +329,7 @@ fn kernels_do_not_allocate() {
         cholesky_solve_in_place(l.as_ref(), b.as_mut()).unwrap();
         copy(dst.as_mut(), a.as_ref()).unwrap();
         cholesky_in_place(dst.as_mut()).unwrap();
+        cholesky_into(dst.as_mut(), a.as_ref()).unwrap();
         copy(dst.as_mut().transpose_mut(), a.as_ref()).unwrap();
         gemv(out.as_mut(), 0.5, a.as_ref(), x.as_ref(), 2.0).unwrap();
         gram(dst.as_mut(), 0.5, b.as_ref()).unwrap_err();
