@@ -65,6 +65,7 @@ use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Col, ColMut, ColRef, Mat};
 use selfmotion_model::InertiaCertificate;
 use selfmotion_model::check::check_col;
+use selfmotion_model::dense;
 
 /// Relative tolerance of the symmetry check on the certificate's matrices.
 const SYMMETRY_TOLERANCE: f64 = 1e-12;
@@ -242,7 +243,8 @@ impl AdmissibleSet {
             }
             small_spd::invert_in_place(block.value.as_mut(), block.work.as_mut())
                 .map_err(|pivot| EstimationError::BlockNotPositiveDefinite { block: k, pivot })?;
-            small_spd::square_in_place(block.value.as_ref(), block.work.as_mut());
+            // B⁻² = B⁻ᵀB⁻¹, exactly symmetric.
+            dense::gram(block.work.as_mut(), 1.0, block.value.as_ref())?;
             trace += (0..block.value.nrows())
                 .map(|i| block.value[(i, i)])
                 .sum::<f64>();
