@@ -216,10 +216,20 @@ impl SmallestEigenvalue {
         let tolerance = 4.0 * f64::EPSILON * norm;
         let pivmin = f64::MIN_POSITIVE * largest_e2.max(1.0);
         let degree = k as f64;
-        // Zero splits the Gershgorin interval for the matrices met most (an
-        // estimated inertia, a Gram matrix: positive definite, often with
-        // λ_min ≪ ‖T‖): one Sturm count there moves an end of the bracket.
-        if lo < 0.0 && 0.0 < hi {
+        // For k ≤ 3 the closed form of the characteristic polynomial's
+        // smallest root (accurate to a few tolerances), moved left by four,
+        // is a start just left of λ_min: two evaluations instead of about
+        // five on an estimated inertia. The Sturm count of the first
+        // evaluation checks it like any other iterate.
+        let closed_form_start = closed_form_minimum(d, e)
+            .map(|estimate| estimate - 4.0 * tolerance)
+            .filter(|&start| start > lo && start < hi);
+        // Otherwise zero splits the Gershgorin interval for the matrices met
+        // most (an estimated inertia, a Gram matrix: positive definite, often
+        // with λ_min ≪ ‖T‖): one Sturm count there moves an end of the
+        // bracket (a closed-form start needs no such count: its own
+        // evaluation moves one).
+        if closed_form_start.is_none() && lo < 0.0 && 0.0 < hi {
             let mut q = 1.0;
             let mut count = 0;
             for i in 0..k {
@@ -241,15 +251,7 @@ impl SmallestEigenvalue {
                 hi = 0.0;
             }
         }
-        // For k ≤ 3 the closed form of the characteristic polynomial's
-        // smallest root (accurate to a few tolerances), moved left by four,
-        // is a start just left of λ_min: two evaluations instead of about
-        // five on an estimated inertia. The Sturm count of the first
-        // evaluation checks it like any other iterate.
-        let mut x = match closed_form_minimum(d, e).map(|estimate| estimate - 4.0 * tolerance) {
-            Some(start) if start > lo && start < hi => start,
-            _ => lo,
-        };
+        let mut x = closed_form_start.unwrap_or(lo);
         // The previous Laguerre step from the left: near a multiple λ_min
         // Laguerre converges only linearly (by a factor that tends to 1 as
         // the dimension grows), which shows as a step more than half the
@@ -349,7 +351,13 @@ impl SmallestEigenvalue {
 /// `λ_min = m + 2p cos(acos(r)/3 + 2π/3)`.
 fn closed_form_minimum(d: &[f64], e: &[f64]) -> Option<f64> {
     match d.len() {
-        2 => Some(0.5 * (d[0] + d[1]) - (0.5 * (d[0] - d[1])).hypot(e[0])),
+        // No overflow or harmful underflow in the squares: the matrix was
+        // scaled to a largest entry in [2^-500, 2^500], and a square that
+        // underflows is below the tolerance.
+        2 => {
+            let half_gap = 0.5 * (d[0] - d[1]);
+            Some(0.5 * (d[0] + d[1]) - (half_gap * half_gap + e[0] * e[0]).sqrt())
+        }
         3 => {
             let m = (d[0] + d[1] + d[2]) / 3.0;
             let (a0, a1, a2) = (d[0] - m, d[1] - m, d[2] - m);
