@@ -411,17 +411,40 @@ fn dot_fixed<const N: usize>(a: &[f64], b: &[f64]) -> f64 {
     s
 }
 
-/// The dot product `Σ a_i b_i` of slices of length `n`, summed from 0 in
-/// order: [`dot_fixed`] where unrolled, the iterator sum otherwise (the same
-/// bits).
-fn dot_of_length(n: usize) -> fn(&[f64], &[f64]) -> f64 {
-    match n {
-        2 => dot_fixed::<2>,
-        3 => dot_fixed::<3>,
-        6 => dot_fixed::<6>,
-        7 => dot_fixed::<7>,
-        _ => |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum(),
-    }
+/// `Σ a_i b_i` over the common length, summed from 0 in order.
+fn dot_general(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| a * b).sum()
+}
+
+/// Evaluates `$body` with `$dot` bound to the dot product of slices of
+/// length `$n`: [`dot_fixed`] where unrolled, [`dot_general`] otherwise (the
+/// same bits). A function item, not a pointer, so that each expansion
+/// inlines its dot products.
+macro_rules! with_dot {
+    ($n:expr, $dot:ident => $body:expr) => {
+        match $n {
+            2 => {
+                let $dot = dot_fixed::<2>;
+                $body
+            }
+            3 => {
+                let $dot = dot_fixed::<3>;
+                $body
+            }
+            6 => {
+                let $dot = dot_fixed::<6>;
+                $body
+            }
+            7 => {
+                let $dot = dot_fixed::<7>;
+                $body
+            }
+            _ => {
+                let $dot = dot_general;
+                $body
+            }
+        }
+    };
 }
 
 /// The Gram matrix `out ← α AᵀA` (A n×p, out p×p), exactly symmetric: each
@@ -440,15 +463,16 @@ pub fn gram(mut out: MatMut<'_, f64>, alpha: f64, a: MatRef<'_, f64>) -> Result<
     let (n, p) = (a.nrows(), a.ncols());
     check_shape("gram out", out.nrows(), out.ncols(), p, p)?;
     if let Some(a) = a.try_as_col_major() {
-        let dot = dot_of_length(n);
-        for j in 0..p {
-            let cj = a.col(j).as_slice();
-            for i in j..p {
-                let s = alpha * dot(a.col(i).as_slice(), cj);
-                out[(i, j)] = s;
-                out[(j, i)] = s;
+        with_dot!(n, dot => {
+            for j in 0..p {
+                let cj = a.col(j).as_slice();
+                for i in j..p {
+                    let s = alpha * dot(a.col(i).as_slice(), cj);
+                    out[(i, j)] = s;
+                    out[(j, i)] = s;
+                }
             }
-        }
+        });
         return Ok(());
     }
     for j in 0..p {
@@ -516,10 +540,11 @@ pub fn gemv(
             return Ok(());
         }
         if let Some(at) = a.transpose().try_as_col_major() {
-            let dot = dot_of_length(n);
-            for (v, row) in o.iter_mut().zip(at.col_iter()) {
-                *v = blend(*v, dot(row.as_slice(), xs));
-            }
+            with_dot!(n, dot => {
+                for (v, row) in o.iter_mut().zip(at.col_iter()) {
+                    *v = blend(*v, dot(row.as_slice(), xs));
+                }
+            });
             return Ok(());
         }
     }
