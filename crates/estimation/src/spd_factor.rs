@@ -22,8 +22,10 @@ pub(crate) struct NotPositiveDefinite {
 /// faer ahead from about 32×32 (2.2 against 1.7–1.9 µs).
 const SMALL_DIM: usize = 24;
 
-/// Largest dimension of a single-vector solve by [`dense::cholesky_solve_in_place`].
-const SMALL_SOLVE_DIM: usize = 32;
+/// Largest dimension of a single-vector solve by [`dense::cholesky_solve_in_place`]
+/// (measured here, one vector: 0.51 against faer's 0.75 µs at 32 rows, 1.98
+/// against 2.43 µs at 77, even at 100, faer ahead at 150).
+const SMALL_SOLVE_DIM: usize = 96;
 
 /// Largest dimension for which every solve, any number of right-hand sides,
 /// goes through [`dense::cholesky_solve_in_place`], whose substitutions run
@@ -115,9 +117,7 @@ impl SpdFactor {
     /// Overwrites `rhs` (dim×k) with `A⁻¹ rhs`, using the last successful
     /// factor. Up to [`FIXED_SOLVE_DIM`] rows, and for a single column of at
     /// most [`SMALL_SOLVE_DIM`] rows, through the substitutions of [`dense`];
-    /// anything else through faer's blocked solve. Measured here: for one
-    /// vector, 411 against faer's 560 ns at 21 rows, but 1.33 against 1.12 µs
-    /// at 40 and 3.30 against 2.78 µs at 77; for the 7×21 right-hand side
+    /// anything else through faer's blocked solve. For the 7×21 right-hand side
     /// `Y_f` the general plain loops took 2.5× faer's instructions, the
     /// register-held ones of 7 rows fewer than faer's (callgrind, 7-link step:
     /// 97.9k against 96.9k instructions per step).
