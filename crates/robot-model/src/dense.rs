@@ -65,11 +65,13 @@ pub fn copy(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) -> Result<(), ModelE
         src.ncols(),
     )?;
     if let (Some(mut d), Some(s)) = (dst.rb_mut().try_as_col_major_mut(), src.try_as_col_major()) {
-        for j in 0..s.ncols() {
-            d.rb_mut()
-                .col_mut(j)
-                .as_slice_mut()
-                .copy_from_slice(s.col(j).as_slice());
+        if fixed_size!(s.nrows(), copy_columns(d.rb_mut(), s)).is_none() {
+            for j in 0..s.ncols() {
+                d.rb_mut()
+                    .col_mut(j)
+                    .as_slice_mut()
+                    .copy_from_slice(s.col(j).as_slice());
+            }
         }
         return Ok(());
     }
@@ -79,6 +81,19 @@ pub fn copy(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) -> Result<(), ModelE
         }
     }
     Ok(())
+}
+
+/// [`copy`] of column-major matrices with `K` rows: a copy of a length known
+/// at compile time is a few moves, where one of a run-time length is a call
+/// to `memcpy` per column (a fifth of `Redundancy::update`'s instructions on
+/// the paper arm went to copying 2×3 matrices).
+fn copy_columns<const K: usize>(
+    mut dst: MatMut<'_, f64, usize, usize, faer::ContiguousFwd>,
+    src: MatRef<'_, f64, usize, usize, faer::ContiguousFwd>,
+) {
+    for j in 0..src.ncols() {
+        dst.rb_mut().col_mut(j).as_slice_mut()[..K].copy_from_slice(&src.col(j).as_slice()[..K]);
+    }
 }
 
 /// Overwrites the lower triangle of the symmetric positive definite `a` (k×k,
