@@ -125,9 +125,8 @@ pub fn cholesky_in_place(mut a: MatMut<'_, f64>) -> Result<(), ModelError> {
         for p in 0..j {
             pivot -= a[(j, p)] * a[(j, p)];
         }
-        let pivot = checked_pivot(j, pivot)?;
+        let (pivot, inverse) = checked_pivot(j, pivot)?;
         a[(j, j)] = pivot;
-        let inverse = 1.0 / pivot;
         for i in j + 1..k {
             let mut s = a[(i, j)];
             for p in 0..j {
@@ -139,11 +138,17 @@ pub fn cholesky_in_place(mut a: MatMut<'_, f64>) -> Result<(), ModelError> {
     Ok(())
 }
 
-/// The square root of a Cholesky pivot (a Schur-complement diagonal entry),
-/// or the error naming it unless it is finite and > 0.
-fn checked_pivot(j: usize, pivot: f64) -> Result<f64, ModelError> {
+/// The square root `√d` of a Cholesky pivot `d` (a Schur-complement diagonal
+/// entry) and its reciprocal, or the error naming it unless `d` is finite and
+/// positive. The reciprocal is `√d · (1/d)`: the square root and the division run
+/// side by side, so the factorization's dependency chain (each column waits
+/// on the previous one's scaled entries) carries one of them and a
+/// multiplication instead of both in turn (at most 1.5 ulp against 1 ulp
+/// for `1/√d`).
+fn checked_pivot(j: usize, pivot: f64) -> Result<(f64, f64), ModelError> {
     if pivot.is_finite() && pivot > 0.0 {
-        Ok(pivot.sqrt())
+        let root = pivot.sqrt();
+        Ok((root, root * (1.0 / pivot)))
     } else {
         Err(ModelError::NotPositiveDefinite {
             what: "Cholesky input",
@@ -174,9 +179,8 @@ fn cholesky_columns(
                 *c -= ljp * l;
             }
         }
-        let pivot = checked_pivot(j, column[0])?;
+        let (pivot, inverse) = checked_pivot(j, column[0])?;
         column[0] = pivot;
-        let inverse = 1.0 / pivot;
         for c in &mut column[1..] {
             *c *= inverse;
         }
@@ -240,9 +244,8 @@ fn factor_fixed<const K: usize>(l: &mut [[f64; K]; K]) -> Result<(), ModelError>
                 l[j][i] -= ljp * l[p][i];
             }
         }
-        let pivot = checked_pivot(j, l[j][j])?;
+        let (pivot, inverse) = checked_pivot(j, l[j][j])?;
         l[j][j] = pivot;
-        let inverse = 1.0 / pivot;
         for i in j + 1..K {
             l[j][i] *= inverse;
         }
