@@ -16,13 +16,21 @@
 //! same `Γ(t)` in exact arithmetic.
 //!
 //! **The factor of `R` is recomputed every evaluation** (about p³/6 flops: at
-//! p = 77, faer's LLT and solves are about a fifth of the 47 µs evaluation,
-//! benches/estimation.rs). It cannot be kept between evaluations: each
+//! p = 77, faer's LLT takes about 10 µs of the Panda's 28 µs evaluation,
+//! `benches/panda.rs`). It cannot be kept between evaluations: each
 //! right-hand-side evaluation sees whatever `R` the integrator's stage holds,
 //! not an update of the last one. Integrating the factor `L` itself instead of
 //! `R` would avoid it, but `L̇` is not linear in the data and explicit steps no
 //! longer keep `R = LLᵀ` exactly the integral of `WᵀW ⪰ 0` (nor `L`
 //! nonsingular), which is what makes `R` stay SPD here; so `R` stays the state.
+//!
+//! **What the choice costs at large p.** Integrating `Γ` with (48) would need
+//! no factorization: `X = ΓWᵀ` and `Γ̇ = −XXᵀ` are two products. Measured here
+//! on 77×77 with faer, best of 15: 5.6 µs for `ΓWᵀ`, the lower triangle of
+//! `XXᵀ` and one `Γ`-product, against 18.2 µs for the LLT of `R`, the lower
+//! triangle of `WᵀW` and two solves. That form loses the property above (an
+//! explicit step can leave the SPD cone, and a `Γ` that did could not be
+//! detected without the factorization it saves).
 
 use crate::EstimationError;
 use crate::spd_factor::SpdFactor;

@@ -1,15 +1,17 @@
 //! Small dense kernels for per-step hot paths: copying a matrix, a
 //! matrix-vector product, a Gram matrix `AᵀA`, and a Cholesky factorization
-//! and its solve, by
-//! plain loops (over contiguous columns where the storage allows).
+//! (in place or into another matrix) and its solve, by plain loops over
+//! contiguous columns where the storage allows, on register-held copies for
+//! 2 to 9 rows.
 //!
 //! faer's general routines carry a fixed cost per call (shape dispatch, SIMD
 //! set-up, stack scratch) of some tens of nanoseconds, which dominates at the
 //! sizes a controller step meets (n ≤ 7 joints, p ≤ ~80 parameters, measured
 //! in the benches of `benches/controller.rs`). These kernels do the same
 //! arithmetic without that cost; faer remains the tool for larger
-//! factorizations and products (the factorization here is the faster one up
-//! to about 4×4 only). Both are property-tested against faer.
+//! factorizations and products (measured crossovers: the factorization at
+//! about 24×24, the Gram matrix at about 12 columns, a single-vector solve
+//! at about 100 rows). All are property-tested against faer.
 //!
 //! ```
 //! use faer::{mat, Mat, Side};
