@@ -6,6 +6,8 @@
 #![allow(missing_docs)]
 
 mod common;
+#[path = "common/state.rs"]
+mod state;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
@@ -53,6 +55,7 @@ fn bench_step<D: Dynamics, T: TaskMap, S: SubTask>(
     let ddx_d = Col::from_fn(m, |i| -0.005 * i as f64);
     let mut dstate = vec![0.0; state.len()];
     let mut thetas = common::Alternating::new(theta.as_ref());
+    let mut states = state::AlternatingState::new(&state, ctl.layout().information().start);
     let mut group = c.benchmark_group(name);
     group.bench_function("Controller::step", |b| {
         b.iter(|| {
@@ -65,7 +68,7 @@ fn bench_step<D: Dynamics, T: TaskMap, S: SubTask>(
                 black_box(thetas.next()),
                 black_box(dtheta.as_ref()),
                 reference,
-                black_box(&state),
+                black_box(states.next()),
                 &mut dstate,
             )
             .unwrap();
@@ -84,7 +87,7 @@ fn bench_step<D: Dynamics, T: TaskMap, S: SubTask>(
                     &mut ws,
                     black_box(thetas.next()),
                     black_box(dtheta.as_ref()),
-                    black_box(&state),
+                    black_box(states.next()),
                 )
                 .unwrap();
         })

@@ -5,6 +5,8 @@
 //! chain's shape (seven 4×4 blocks on a few parameters each, plus the arm's).
 
 mod common;
+#[path = "common/state.rs"]
+mod state;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::reborrow::ReborrowMut;
@@ -221,17 +223,19 @@ fn bench_estimator<D: Dynamics>(
     let tau = Col::<f64>::from_fn(n, |i| 0.2 * i as f64);
     let mut dstate = vec![0.0; state.len()];
     let mut thetas = common::Alternating::new(th.as_ref());
+    let mut states = state::AlternatingState::new(&state, est.layout().information().start);
     c.bench_function(&format!("{name}/evaluate+write_derivative"), |b| {
         b.iter(|| {
+            let state = states.next();
             est.evaluate(
                 model,
                 &mut ws,
                 black_box(thetas.next()),
                 black_box(dth.as_ref()),
-                black_box(&state),
+                black_box(state),
             )
             .expect("evaluates");
-            est.write_derivative(tau.as_ref(), &state, &mut dstate)
+            est.write_derivative(tau.as_ref(), state, &mut dstate)
                 .expect("writes");
         })
     });

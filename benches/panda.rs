@@ -6,6 +6,8 @@
 #![allow(missing_docs)]
 
 mod common;
+#[path = "common/state.rs"]
+mod state;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat};
@@ -70,6 +72,7 @@ fn panda(c: &mut Criterion) {
     let dx_d = Col::<f64>::from_fn(m, |i| 0.05 * (i as f64 + 1.0));
     let ddx_d = Col::<f64>::from_fn(m, |i| -0.01 * i as f64);
     let mut dstate = vec![0.0; state.len()];
+    let mut states = state::AlternatingState::new(&state, ctl.layout().information().start);
     g.bench_function("Controller::step (m = 3, joint limits)", |b| {
         b.iter(|| {
             let reference = Reference {
@@ -81,7 +84,7 @@ fn panda(c: &mut Criterion) {
                 black_box(thetas.next()),
                 dtheta.as_ref(),
                 reference,
-                &state,
+                states.next(),
                 &mut dstate,
             )
             .unwrap()
@@ -99,7 +102,7 @@ fn panda(c: &mut Criterion) {
                     &mut mws,
                     black_box(thetas.next()),
                     dtheta.as_ref(),
-                    &state,
+                    states.next(),
                 )
                 .unwrap()
         })
