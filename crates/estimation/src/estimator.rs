@@ -4,7 +4,9 @@
 use crate::EstimationError;
 use crate::filtered_regressor::{filter_state_rate, filtered_regressor, initial_filter_state};
 use crate::filtered_torque::filtered_torque_rate;
-use crate::least_squares::{Gain, Update, information_rate, regressor_times_error};
+use crate::least_squares::{
+    Gain, Update, information_is_frozen, information_rate, regressor_times_error,
+};
 use crate::prediction_error::PredictionError;
 use crate::projection::{AdmissibleSet, positive};
 use core::ops::Range;
@@ -269,12 +271,17 @@ impl Estimator {
             self.gamma_gradient.as_mut(),
             |x| gain.apply_gain(x),
         )?;
+        let weight = 1.0 - self.projection_weight;
         information_rate(
             self.settings.update,
             self.prediction.w(),
-            1.0 - self.projection_weight,
+            weight,
             MatMut::from_column_major_slice_mut(&mut self.r_dot, self.layout.p, self.layout.p),
         )?;
+        if information_is_frozen(self.settings.update, weight) {
+            // R does not move: the next evaluation will likely see it again.
+            self.gain.keep_for_reuse(s.information);
+        }
         self.evaluated = true;
         Ok(())
     }

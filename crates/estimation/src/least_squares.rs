@@ -55,10 +55,25 @@ pub enum Update {
 /// Relative tolerance of the symmetry check on `Γ(t0)`.
 const SYMMETRY_TOLERANCE: f64 = 1e-12;
 
-/// The Cholesky factor of the information matrix `R = Γ⁻¹` (p×p).
+/// The Cholesky factor of the information matrix `R = Γ⁻¹` (p×p), and the
+/// `R` it was made from.
+///
+/// **The factor is reused while `R` keeps its bits.** `Ṙ = 0` under the
+/// gradient law, and under least squares wherever the projection freezes `R`
+/// (φ̂ on the admissible set's boundary: most evaluations of the Panda
+/// demo); every integrator stage then hands back the same `R`, bit for bit,
+/// and its factorization (about 10 µs at p = 77) would be repeated for
+/// nothing. So an evaluation that ends with `Ṙ = 0` keeps a copy of its `R`
+/// ([`Gain::keep_for_reuse`]), and the next one compares its `R` with it
+/// (a changed `R` usually differs in its first entries, so the comparison
+/// ends at once). Evaluations with `Ṙ ≠ 0` neither copy nor compare: keeping
+/// the copy at every evaluation cost the Panda's step 6 %.
 #[derive(Debug)]
 pub(crate) struct Gain {
     factor: SpdFactor,
+    /// `R` (p×p, column-major) whose factor is held, valid if `reusable`.
+    factored: Vec<f64>,
+    reusable: bool,
 }
 
 impl Gain {
@@ -66,6 +81,8 @@ impl Gain {
     pub(crate) fn new(p: usize) -> Self {
         Self {
             factor: SpdFactor::new(p),
+            factored: vec![0.0; p * p],
+            reusable: false,
         }
     }
 
@@ -99,6 +116,7 @@ impl Gain {
                 }
             }
         }
+        self.reusable = false;
         self.factor.factor(gamma0, "Gamma(t0)").map_err(|e| {
             EstimationError::GainNotPositiveDefinite {
                 lambda_min: e.lambda_min,
@@ -125,11 +143,37 @@ impl Gain {
     /// # Errors
     /// [`EstimationError::InformationNotPositiveDefinite`].
     pub(crate) fn factor_information(&mut self, r: MatRef<'_, f64>) -> Result<(), EstimationError> {
+        let p = self.factor.lower().nrows();
+        check_shape("information matrix", r.nrows(), r.ncols(), p, p)?;
+        if self.reusable && same_bits(r, &self.factored) {
+            return Ok(());
+        }
+        self.reusable = false;
         self.factor.factor(r, "information matrix").map_err(|e| {
             EstimationError::InformationNotPositiveDefinite {
                 lambda_min: e.lambda_min,
             }
         })
+    }
+
+    /// Keeps a copy of `r`, which must be the `R` of the last successful
+    /// [`Gain::factor_information`], so that the next call with the same bits
+    /// reuses the factor (a no-op if that call already did).
+    pub(crate) fn keep_for_reuse(&mut self, r: MatRef<'_, f64>) {
+        if self.reusable {
+            return;
+        }
+        let p = self.factor.lower().nrows();
+        for (j, column) in self.factored.chunks_exact_mut(p.max(1)).enumerate() {
+            match r.col(j).try_as_col_major() {
+                Some(contiguous) => column.copy_from_slice(contiguous.as_slice()),
+                None => column
+                    .iter_mut()
+                    .zip(r.col(j).iter())
+                    .for_each(|(slot, &value)| *slot = value),
+            }
+        }
+        self.reusable = true;
     }
 
     /// Overwrites `x` (p) with `Γ x = R⁻¹ x`, using the last factor of `R`.
@@ -139,6 +183,21 @@ impl Gain {
     pub(crate) fn apply_gain(&mut self, x: ColMut<'_, f64>) -> Result<(), EstimationError> {
         Ok(self.factor.solve_in_place(x.as_mat_mut())?)
     }
+}
+
+/// Whether `a` (p×p) holds the bits of the column-major `stored`, column by
+/// column, stopping at the first difference.
+fn same_bits(a: MatRef<'_, f64>, stored: &[f64]) -> bool {
+    stored
+        .chunks_exact(a.nrows().max(1))
+        .enumerate()
+        .all(|(j, column)| {
+            let same = |(x, y): (&f64, &f64)| x.to_bits() == y.to_bits();
+            match a.col(j).try_as_col_major() {
+                Some(contiguous) => contiguous.as_slice().iter().zip(column).all(same),
+                None => a.col(j).iter().zip(column).all(same),
+            }
+        })
 }
 
 /// Raw update, eq. (46) before projection: writes `Wᵀ z` (p) into `d`; follow
@@ -175,7 +234,7 @@ pub(crate) fn information_rate(
     weight: f64,
     mut r_dot: MatMut<'_, f64>,
 ) -> Result<(), EstimationError> {
-    if update == Update::Gradient || weight == 0.0 {
+    if information_is_frozen(update, weight) {
         r_dot.fill(0.0);
         return Ok(());
     }
@@ -216,6 +275,13 @@ pub(crate) fn information_rate(
         }
     }
     Ok(())
+}
+
+/// Whether [`information_rate`] is `Ṙ = 0` for this law and projection
+/// weight: the gradient law, or least squares with φ̂ on the admissible
+/// set's boundary (`weight = 0`).
+pub(crate) fn information_is_frozen(update: Update, weight: f64) -> bool {
+    update == Update::Gradient || weight == 0.0
 }
 
 /// Largest `p` for which [`information_rate`] uses [`dense::gram`] (measured

@@ -166,3 +166,60 @@ fn information_rate_of_a_large_model_is_the_symmetric_gram_matrix() {
         }
     }
 }
+
+/// The outputs of one evaluation that depend on `R`: the raw and projected
+/// updates, compared by bits.
+fn outputs(est: &selfmotion_estimation::Estimator) -> Vec<u64> {
+    est.raw_update()
+        .iter()
+        .chain(est.parameter_rate().iter())
+        .map(|x| x.to_bits())
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// The factor of `R` is reused only while `R` keeps its bits: one
+    /// estimator evaluated at a state (twice), at the state with `R` changed
+    /// in one entry (a diagonal one, so that `R` stays SPD), and at the first
+    /// state again gives, bit for bit, what a fresh estimator gives at each;
+    /// at another joint state, likewise. Under the gradient law, and under
+    /// least squares with φ̂ past the boundary (`h = −μ/2`, `R` frozen), the factor
+    /// is kept for reuse; inside the set it is not.
+    #[test]
+    fn factor_of_r_is_reused_only_for_the_same_r((theta, dtheta, noise) in joint_state(),
+                                               entry in 0usize..9, gradient in any::<bool>(),
+                                               on_boundary in any::<bool>()) {
+        let update = if gradient { Update::Gradient } else { Update::LeastSquares };
+        let mut ws = PaperArm.workspace();
+        let mut est = paper_estimator(1.0, update);
+        let mut state = generic_state(&mut est, &mut ws, &theta, &dtheta, &phi_true(), &noise);
+        if on_boundary {
+            // φ̂ placed past the boundary in the state (initial_state refuses it).
+            let phi_hat = rescale_to(&mut paper_set(), &phi_true(), -0.5 * MU);
+            for (slot, i) in state[est.layout().parameters()].iter_mut().zip(0..9) {
+                *slot = phi_hat[i];
+            }
+        }
+        let mut changed = state.clone();
+        changed[est.layout().information().start + entry * 10] *= 1.0 + 1e-9;
+        let (th, dth) = (ColRef::from_slice(&theta), ColRef::from_slice(&dtheta));
+        let fresh = |state: &[f64], th: ColRef<'_, f64>| {
+            let mut other = paper_estimator(1.0, update);
+            let mut ws = PaperArm.workspace();
+            other.evaluate(&PaperArm, &mut ws, th, dth, state).unwrap();
+            outputs(&other)
+        };
+        for s in [&state, &state, &changed, &state] {
+            est.evaluate(&PaperArm, &mut ws, th, dth, s).unwrap();
+            prop_assert_eq!(outputs(&est), fresh(s, th));
+            prop_assert_eq!(est.projection_weight() == 1.0, on_boundary);
+        }
+        prop_assert_ne!(fresh(&changed, th), fresh(&state, th));
+        let moved: Vec<f64> = theta.iter().map(|t| t + 0.1).collect();
+        let moved = ColRef::from_slice(&moved);
+        est.evaluate(&PaperArm, &mut ws, moved, dth, &state).unwrap();
+        prop_assert_eq!(outputs(&est), fresh(&state, moved));
+    }
+}
