@@ -9,6 +9,7 @@ use nalgebra::Vector3;
 use num_dual::Dual64;
 use selfmotion_model::chain::SerialChain;
 use selfmotion_model::check::{check_col, check_shape};
+use selfmotion_model::joint_key::JointKey;
 
 /// Number of task coordinates of a [`ChainTaskMap`]: the tool position.
 const TASK_DIM: usize = 3;
@@ -31,10 +32,16 @@ pub struct ChainTaskMap {
 
 /// Scratch memory of a [`ChainTaskMap`]: the world axes and joint origins,
 /// in `f64` and in dual numbers (for the second rate).
+///
+/// The `f64` axes, origins and tool position are kept for the last `θ`
+/// (compared bit for bit, [`JointKey`]): a controller step asks for `x`, `J`
+/// and `J̇` at one `θ`, and the forward pass is most of each.
 #[derive(Debug, Clone)]
 pub struct ChainWorkspace {
     real: Frames<f64>,
     dual: Frames<Dual64>,
+    key: JointKey,
+    tip: Vector3<f64>,
 }
 
 impl ChainTaskMap {
@@ -52,6 +59,16 @@ impl ChainTaskMap {
         Ok(Self {
             geometry: ChainGeometry::new(chain),
         })
+    }
+
+    /// The world tool position at `theta` (checked), with `ws.real` holding
+    /// the axes and joint origins there: computed by the forward pass unless
+    /// `theta` is the last one seen.
+    fn place_real(&self, ws: &mut ChainWorkspace, theta: ColRef<'_, f64>) -> Vector3<f64> {
+        if !ws.key.same_as_last(theta) {
+            ws.tip = self.geometry.place(|j| theta[j], &mut ws.real);
+        }
+        ws.tip
     }
 
     /// Columns of `J̇(θ, u)` after `ChainGeometry::place`, passed to `sink`.
@@ -116,6 +133,8 @@ impl TaskMap for ChainTaskMap {
         ChainWorkspace {
             real: Frames::new(n),
             dual: Frames::new(n),
+            key: JointKey::new(n),
+            tip: Vector3::zeros(),
         }
     }
 
@@ -129,7 +148,7 @@ impl TaskMap for ChainTaskMap {
     ) -> Result<(), KinematicsError> {
         self.geometry.check_theta(&ws.real, theta)?;
         check_shape("x output", out.nrows(), 1, TASK_DIM, 1)?;
-        let tip = self.geometry.place(|j| theta[j], &mut ws.real);
+        let tip = self.place_real(ws, theta);
         for r in 0..TASK_DIM {
             out[r] = tip[r];
         }
@@ -146,7 +165,7 @@ impl TaskMap for ChainTaskMap {
     ) -> Result<(), KinematicsError> {
         self.geometry.check_theta(&ws.real, theta)?;
         self.geometry.check_out("J output", &out, TASK_DIM)?;
-        let tip = self.geometry.place(|j| theta[j], &mut ws.real);
+        let tip = self.place_real(ws, theta);
         for j in 0..self.geometry.dof() {
             write_column(&mut out, j, &self.geometry.column(&ws.real, &tip, j), |v| {
                 *v
@@ -169,7 +188,7 @@ impl TaskMap for ChainTaskMap {
         self.geometry.check_theta(&ws.real, theta)?;
         check_col("dtheta", dtheta, self.geometry.dof())?;
         self.geometry.check_out("Jdot output", &out, TASK_DIM)?;
-        let tip = self.geometry.place(|j| theta[j], &mut ws.real);
+        let tip = self.place_real(ws, theta);
         self.rate_columns(&mut ws.real, &tip, dtheta, |j, v| {
             write_column(&mut out, j, &v, |v| *v);
         });

@@ -1,10 +1,12 @@
-//! Task maps that cache per-`θ` terms in their workspace give, with one
+//! Task maps that cache per-`θ` terms in their workspace (the planar map,
+//! the spatial chain's tool position) give, with one
 //! workspace reused across changing states, the results of a fresh
 //! workspace per call: the cache is keyed on the bits of `θ`.
 
 use faer::{Col, Mat};
 use proptest::prelude::*;
-use selfmotion_kinematics::{PlanarTask, PlanarTaskMap, TaskMap};
+use selfmotion_kinematics::{ChainTaskMap, PlanarTask, PlanarTaskMap, TaskMap};
+use selfmotion_model::chain::SerialChain;
 
 /// `x`, `J`, `J̇` and the second rate of `map` at `(θ, θ̇)` with workspace `ws`.
 fn outputs<T: TaskMap>(
@@ -59,6 +61,29 @@ proptest! {
                 let fresh = outputs(&map, &mut map.workspace(), &theta, &dtheta);
                 prop_assert_eq!(reused, fresh);
             }
+            }
+        }
+    }
+
+    /// The Panda's tool-position map (its workspace keeps the forward pass of
+    /// the last θ), through the same sequences.
+    #[test]
+    fn chain_cache_is_exact(
+        states in prop::collection::vec((prop::array::uniform7(-2.5f64..2.5), 0usize..3), 1..8),
+    ) {
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/panda.urdf");
+        let map = ChainTaskMap::new(&SerialChain::from_urdf_file(urdf, "panda_tool").unwrap()).unwrap();
+        let mut shared = map.workspace();
+        let first = states[0].0;
+        for (values, repeat) in &states {
+            for (values, repeat) in [(values, *repeat), (&first, 0)] {
+                let theta = Col::from_fn(7, |i| values[i]);
+                let dtheta = Col::from_fn(7, |i| values[(i + 3) % 7] - 1.0);
+                for _ in 0..=repeat {
+                    let reused = outputs(&map, &mut shared, &theta, &dtheta);
+                    let fresh = outputs(&map, &mut map.workspace(), &theta, &dtheta);
+                    prop_assert_eq!(reused, fresh);
+                }
             }
         }
     }
