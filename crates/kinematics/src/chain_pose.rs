@@ -10,6 +10,7 @@ use num_dual::{Dual64, HyperDual64};
 use selfmotion_model::ModelError;
 use selfmotion_model::chain::SerialChain;
 use selfmotion_model::check::{check_col, check_shape};
+use selfmotion_model::joint_key::JointKey;
 use std::f64::consts::PI;
 
 /// Number of task coordinates of a [`ChainPoseMap`]: position and rotation vector.
@@ -67,11 +68,16 @@ pub struct ChainPoseMap {
 
 /// Scratch memory of a [`ChainPoseMap`]: the world axes and joint origins in
 /// `f64`, `Dual64` (for `J̇`) and `HyperDual64` (for the second rate).
+///
+/// The `f64` axes, origins and tool pose are kept for the last `θ` (compared
+/// bit for bit, [`JointKey`]), which `x` and `J` of one controller step share.
 #[derive(Debug, Clone)]
 pub struct ChainPoseWorkspace {
     real: Frames<f64>,
     dual: Frames<Dual64>,
     hyper: Frames<HyperDual64>,
+    key: JointKey,
+    tool: ToolPose<f64>,
 }
 
 /// `Σ c_k xᵏ` with the coefficients `c` from the highest power down (Horner).
@@ -232,7 +238,28 @@ impl ChainPoseMap {
         theta: impl Fn(usize) -> T,
         frames: &mut Frames<T>,
     ) -> Result<(ToolPose<T>, Vector3<T>), KinematicsError> {
-        let tool = self.geometry.place_pose(theta, frames);
+        self.with_orientation(self.geometry.place_pose(theta, frames))
+    }
+
+    /// [`ChainPoseMap::pose`] at `theta` in `f64` (checked), with `ws.real`
+    /// holding the axes and joint origins there: the forward pass runs
+    /// unless `theta` is the last one seen.
+    fn real_pose(
+        &self,
+        ws: &mut ChainPoseWorkspace,
+        theta: ColRef<'_, f64>,
+    ) -> Result<(ToolPose<f64>, Vector3<f64>), KinematicsError> {
+        if !ws.key.same_as_last(theta) {
+            ws.tool = self.geometry.place_pose(|j| theta[j], &mut ws.real);
+        }
+        self.with_orientation(ws.tool)
+    }
+
+    /// The tool pose and its `r`, refusing `‖r‖ ≥ π − ANGLE_MARGIN`.
+    fn with_orientation<T: Real>(
+        &self,
+        tool: ToolPose<T>,
+    ) -> Result<(ToolPose<T>, Vector3<T>), KinematicsError> {
         let q = lift::<T, 3, 3>(&self.reference_inverse) * tool.rotation;
         let phi = angle(&q.map(|v| v.re()));
         let limit = PI - Self::ANGLE_MARGIN;
@@ -248,10 +275,23 @@ impl ChainPoseMap {
         &self,
         theta: impl Fn(usize) -> T,
         frames: &mut Frames<T>,
-        mut sink: impl FnMut(usize, &Vector3<T>, &Vector3<T>),
+        sink: impl FnMut(usize, &Vector3<T>, &Vector3<T>),
     ) -> Result<(), KinematicsError> {
         let (tool, r) = self.pose(theta, frames)?;
-        let rotation_rate = left_jacobian_inverse(&r) * lift::<T, 3, 3>(&self.reference_inverse);
+        self.columns_at(&tool, &r, frames, sink);
+        Ok(())
+    }
+
+    /// [`ChainPoseMap::columns`] from the tool pose and `r` at the `θ` of
+    /// `frames`.
+    fn columns_at<T: Real>(
+        &self,
+        tool: &ToolPose<T>,
+        r: &Vector3<T>,
+        frames: &Frames<T>,
+        mut sink: impl FnMut(usize, &Vector3<T>, &Vector3<T>),
+    ) {
+        let rotation_rate = left_jacobian_inverse(r) * lift::<T, 3, 3>(&self.reference_inverse);
         for j in 0..self.geometry.dof() {
             let position = self.geometry.column(frames, &tool.origin, j);
             let orientation = if self.geometry.is_revolute(j) {
@@ -261,7 +301,6 @@ impl ChainPoseMap {
             };
             sink(j, &position, &orientation);
         }
-        Ok(())
     }
 }
 
@@ -283,6 +322,11 @@ impl TaskMap for ChainPoseMap {
             real: Frames::new(n),
             dual: Frames::new(n),
             hyper: Frames::new(n),
+            key: JointKey::new(n),
+            tool: ToolPose {
+                origin: Vector3::zeros(),
+                rotation: Matrix3::identity(),
+            },
         }
     }
 
@@ -300,7 +344,7 @@ impl TaskMap for ChainPoseMap {
     ) -> Result<(), KinematicsError> {
         self.geometry.check_theta(&ws.real, theta)?;
         check_shape("x output", out.nrows(), 1, TASK_DIM, 1)?;
-        let (tool, r) = self.pose(|j| theta[j], &mut ws.real)?;
+        let (tool, r) = self.real_pose(ws, theta)?;
         for i in 0..3 {
             out[i] = tool.origin[i];
             out[i + 3] = r[i];
@@ -322,13 +366,11 @@ impl TaskMap for ChainPoseMap {
     ) -> Result<(), KinematicsError> {
         self.geometry.check_theta(&ws.real, theta)?;
         self.geometry.check_out("J output", &out, TASK_DIM)?;
-        self.columns(
-            |j| theta[j],
-            &mut ws.real,
-            |j, a, b| {
-                write_column(&mut out, j, a, b, |v| *v);
-            },
-        )
+        let (tool, r) = self.real_pose(ws, theta)?;
+        self.columns_at(&tool, &r, &ws.real, |j, a, b| {
+            write_column(&mut out, j, a, b, |v| *v);
+        });
+        Ok(())
     }
 
     /// `J̇(θ, θ̇)` (6×n): the derivative of `J(θ + s θ̇)` at `s = 0`, exact,

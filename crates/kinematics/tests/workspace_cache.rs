@@ -1,11 +1,11 @@
 //! Task maps that cache per-`θ` terms in their workspace (the planar map,
-//! the spatial chain's tool position) give, with one
+//! the spatial chain's tool position and tool pose) give, with one
 //! workspace reused across changing states, the results of a fresh
 //! workspace per call: the cache is keyed on the bits of `θ`.
 
 use faer::{Col, Mat};
 use proptest::prelude::*;
-use selfmotion_kinematics::{ChainTaskMap, PlanarTask, PlanarTaskMap, TaskMap};
+use selfmotion_kinematics::{ChainPoseMap, ChainTaskMap, PlanarTask, PlanarTaskMap, TaskMap};
 use selfmotion_model::chain::SerialChain;
 
 /// `x`, `J`, `J̇` and the second rate of `map` at `(θ, θ̇)` with workspace `ws`.
@@ -79,6 +79,33 @@ proptest! {
             for (values, repeat) in [(values, *repeat), (&first, 0)] {
                 let theta = Col::from_fn(7, |i| values[i]);
                 let dtheta = Col::from_fn(7, |i| values[(i + 3) % 7] - 1.0);
+                for _ in 0..=repeat {
+                    let reused = outputs(&map, &mut shared, &theta, &dtheta);
+                    let fresh = outputs(&map, &mut map.workspace(), &theta, &dtheta);
+                    prop_assert_eq!(reused, fresh);
+                }
+            }
+        }
+    }
+
+    /// The Panda's tool-pose map (m = 6, its workspace keeps the tool pose of
+    /// the last θ), within 0.4 rad of the reference pose (far from the
+    /// orientation singularity), through the same sequences.
+    #[test]
+    fn chain_pose_cache_is_exact(
+        states in prop::collection::vec((prop::array::uniform7(-0.4f64..0.4), 0usize..3), 1..8),
+    ) {
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../robots/panda.urdf");
+        let chain = SerialChain::from_urdf_file(urdf, "panda_tool").unwrap();
+        let theta0 = [0.0, -0.3, 0.0, -2.0, 0.0, 1.8, 0.8];
+        let reference = ChainPoseMap::tool_orientation(&chain, Col::from_fn(7, |i| theta0[i]).as_ref()).unwrap();
+        let map = ChainPoseMap::new(&chain, reference).unwrap();
+        let mut shared = map.workspace();
+        let first = states[0].0;
+        for (values, repeat) in &states {
+            for (values, repeat) in [(values, *repeat), (&first, 0)] {
+                let theta = Col::from_fn(7, |i| theta0[i] + values[i]);
+                let dtheta = Col::from_fn(7, |i| values[(i + 3) % 7] - 0.1);
                 for _ in 0..=repeat {
                     let reused = outputs(&map, &mut shared, &theta, &dtheta);
                     let fresh = outputs(&map, &mut map.workspace(), &theta, &dtheta);
