@@ -27,6 +27,9 @@
 //!
 //! [`Estimator`] assembles it all on one flat state `[φ̂, R, P, τ_f]`
 //! ([`StateLayout`]) for an integrator; it allocates only at construction.
+//! It factors `R` whenever `R` has changed, and reuses the factor while `R`
+//! keeps its bits (`Ṙ = 0`: the gradient law, or φ̂ on the admissible set's
+//! boundary), with the same results to the bit.
 //!
 //! ```
 //! use faer::{Col, ColRef, Mat};
