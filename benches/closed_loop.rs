@@ -4,7 +4,8 @@
 //! docs/reproduction/report.md), so it does not time a full run.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop};
+use selfmotion::sim::InitialEstimate;
+use selfmotion::sim::paper::{PaperOptions, paper_loop};
 use selfmotion::sim::{Dopri5Options, simulate};
 use std::hint::black_box;
 

@@ -8,7 +8,8 @@
 mod closed_loop_common;
 
 use closed_loop_common as common;
-use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop};
+use selfmotion::sim::InitialEstimate;
+use selfmotion::sim::paper::{PaperOptions, paper_loop};
 use selfmotion::sim::{Dopri5Options, Recording, simulate};
 use std::sync::OnceLock;
 

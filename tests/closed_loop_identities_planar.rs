@@ -13,7 +13,7 @@ use selfmotion::control::Gains;
 use selfmotion::estimation::Update;
 use selfmotion::kinematics::PlanarTask;
 use selfmotion::model::{PlanarLink, Plane};
-use selfmotion::sim::paper::InitialEstimate;
+use selfmotion::sim::InitialEstimate;
 use selfmotion::sim::{PlanarScenario, Recording, SineTerm, Trajectory, simulate};
 use std::sync::OnceLock;
 

@@ -15,7 +15,8 @@
 mod closed_loop_common;
 
 use closed_loop_common as common;
-use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop};
+use selfmotion::sim::InitialEstimate;
+use selfmotion::sim::paper::{PaperOptions, paper_loop};
 use selfmotion::sim::{MeasurementNoise, Recording, simulate, simulate_sampled};
 
 const T1: f64 = 1.0;

@@ -10,7 +10,8 @@
 mod closed_loop_common;
 
 use closed_loop_common as common;
-use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop};
+use selfmotion::sim::InitialEstimate;
+use selfmotion::sim::paper::{PaperOptions, paper_loop};
 use selfmotion::sim::simulate;
 
 /// Limits (N·m) below the peak torques of the run without limits (4.2, 3.6 and

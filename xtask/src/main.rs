@@ -13,7 +13,7 @@ mod report;
 mod runs;
 
 use options::{Estimate, Only, Options};
-use selfmotion::sim::paper::InitialEstimate;
+use selfmotion::sim::InitialEstimate;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {

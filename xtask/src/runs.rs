@@ -1,6 +1,7 @@
 //! The runs of the reproduction and what is measured on them.
 
-use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop, true_parameters};
+use selfmotion::sim::InitialEstimate;
+use selfmotion::sim::paper::{PaperOptions, paper_loop, true_parameters};
 use selfmotion::sim::{Dopri5Options, Recording, SimError, Table, simulate};
 use std::time::{Duration, Instant};
 

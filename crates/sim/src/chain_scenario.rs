@@ -27,10 +27,9 @@
 //! `H(φ)`. Its guaranteed bound `M(θ; φ̂) ⪰ scale · μ · I = 1.05e-7 kg·m² · I`
 //! is far below the true `λ_min(M) ≈ 4.6e-3 kg·m²`, a consequence of link 2.
 
+use crate::assembly::{Adaptation, assemble, starting_sines};
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::paper::{InitialEstimate, ScenarioError};
-use crate::scenario::{Adaptation, assemble, starting_sines};
-use crate::{SineTerm, SumOfSines};
+use crate::{InitialEstimate, ScenarioError, SineTerm, SumOfSines};
 use selfmotion_control::{Gains, JointLimits};
 use selfmotion_estimation::Update;
 use selfmotion_kinematics::{ChainTaskMap, KinematicsError};

@@ -112,7 +112,8 @@ pub enum SimError<E = Infallible> {
         max_steps: usize,
     },
     /// A step produced a NaN or an infinity (in the state, a stage derivative
-    /// or the error estimate); integration stopped at the start of that step.
+    /// or the error estimate); integration stopped at the start of that step
+    /// (`h = 0`: the derivative at the start state itself).
     #[error("the state became non-finite in the step from t = {t} s (h = {h} s)")]
     NonFiniteState {
         /// Start of the failed step (s).

@@ -1,5 +1,5 @@
 //! Simulation layer of selfmotion: ODE integrators, desired trajectories and
-//! (to come) the closed loop of plant and controller of Tatlicioglu et al. (2009).
+//! the closed loop of plant and controller of Tatlicioglu et al. (2009).
 //!
 //! # Integration
 //! An [`OdeSystem`] is `ẏ = f(t, y)` on one flat `&[f64]` state. An
@@ -53,17 +53,23 @@
 //! # Ok::<(), selfmotion_sim::SimError>(())
 //! ```
 
-pub mod chain_scenario;
-pub mod closed_loop;
-pub mod error;
+// One path per public item: the modules are private and their items are
+// re-exported here, except `paper` and `feasibility`, whose items (the
+// paper's constants, the three-link feasibility analysis) are reached through
+// the module alone.
+mod assembly;
+mod chain_scenario;
+mod closed_loop;
+mod error;
 pub mod feasibility;
-pub mod ode;
+mod ode;
 pub mod paper;
-pub mod record;
-pub mod run;
-pub mod scenario;
-pub mod trajectory;
+mod planar_scenario;
+mod record;
+mod run;
+mod trajectory;
 
+pub use assembly::{InitialEstimate, ScenarioError};
 pub use chain_scenario::{
     ChainEstimate, ChainLoop, ChainScenario, ChainScenarioError, ChainSetup, Curve, CurveShape,
     RobotSource,
@@ -71,10 +77,10 @@ pub use chain_scenario::{
 pub use closed_loop::{ClosedLoop, LoopError, LoopLayout, MeasurementNoise};
 pub use error::SimError;
 pub use ode::{
-    Control, Dopri5, Dopri5Options, Integrator, OdeSystem, Outcome, Output, Rk4, Stats,
+    Control, Dopri5, Dopri5Options, Integrator, MIN_RTOL, OdeSystem, Outcome, Output, Rk4, Stats,
     StepController,
 };
+pub use planar_scenario::{PlanarLoop, PlanarScenario};
 pub use record::{Table, column_names};
 pub use run::{Recording, simulate, simulate_sampled};
-pub use scenario::{PlanarLoop, PlanarScenario};
 pub use trajectory::{CubicSpline, PaperTrajectory, SineTerm, SplineEnds, SumOfSines, Trajectory};

@@ -1,9 +1,9 @@
 //! The paper's simulation (section 7) as a ready closed loop, with the
 //! departures of the reproduction protocol made explicit and selectable.
 
+use crate::assembly::{Adaptation, assemble};
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::scenario::{Adaptation, assemble};
-use crate::{PaperTrajectory, SimError};
+use crate::{InitialEstimate, PaperTrajectory, ScenarioError};
 use faer::Col;
 use selfmotion_control::{Gains, JointLimits};
 use selfmotion_estimation::Update;
@@ -16,17 +16,6 @@ pub const THETA0: [f64; 3] = [0.5, 0.5, 3.3];
 pub const LIMITS_MIN: [f64; 3] = [0.5, 0.5, 0.1];
 /// Upper joint limits of section 7 (rad).
 pub const LIMITS_MAX: [f64; 3] = [2.0, 2.0, 6.0];
-
-/// The initial parameter estimate φ̂(t0).
-#[derive(Debug, Clone, PartialEq)]
-pub enum InitialEstimate {
-    /// `φ̂(t0) = f · φ` for a factor `f` (the protocol's default is ½: every
-    /// parameter underestimated by half). The paper's `φ̂(t0) = 0` makes `M̂`
-    /// singular (ERRATA E3) and is rejected by the admissible set.
-    Fraction(f64),
-    /// Exactly these values (p of them).
-    Values(Vec<f64>),
-}
 
 /// The choices of a run of the paper's simulation. [`Default`] is the
 /// reproduction protocol of the project (DESIGN.md): the paper's gains,
@@ -74,26 +63,6 @@ impl Default for PaperOptions {
 /// ERRATA E1, the tip-position task (m = 2), joint-limit avoidance (66), the
 /// trajectory of section 7 from `x_d(t0) = x(θ(t0))` (ERRATA E7).
 pub type PaperLoop = ClosedLoop<PaperArm, PaperArm, PlanarTaskMap, JointLimits, PaperTrajectory>;
-
-/// Errors of building the paper's loop.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum ScenarioError {
-    /// A part of the loop rejected its inputs.
-    #[error(transparent)]
-    Loop(#[from] LoopError),
-    /// The trajectory rejected its inputs.
-    #[error(transparent)]
-    Trajectory(#[from] SimError),
-    /// An explicit initial estimate has the wrong length.
-    #[error("initial estimate needs {expected} values, got {got}")]
-    EstimateLength {
-        /// p.
-        expected: usize,
-        /// Values given.
-        got: usize,
-    },
-}
 
 /// The true parameters of the paper's arm in the paper's order, built from
 /// its physical data (ERRATA E1: the printed φ to its rounding).

@@ -11,16 +11,20 @@
 //! every accepted step ([`Output::Steps`]). All buffers are allocated when the
 //! integrator is built; a call to [`Integrator::integrate`] does not allocate.
 //!
-//! The integrators are hand-written rather than taken from the
-//! `differential-equations` crate so that the closed loop keeps its one flat
-//! `&[f64]` state (plant and controller) with no copy into and out of another
-//! crate's state type inside the step loop.
+//! The integrators are hand-written rather than taken from a crate because
+//! the closed loop's right-hand side needs what the Rust ODE crates' system
+//! traits do not give: `differential-equations` 0.7 (the best fit, DESIGN.md)
+//! declares `fn diff(&self, t, y, dydt)`, so the right-hand side can neither
+//! write into the controller's and model's preallocated workspaces (`&mut
+//! self`, without interior mutability in the hot path) nor fail (a singular
+//! `J`, a non-invertible `M̂`: [`OdeSystem::rhs`] returns a `Result` and a
+//! failed trial stage is a rejected step, not a panic or a silent NaN).
 
 mod dopri5;
 mod rk4;
 mod sampling;
 
-pub use dopri5::{Dopri5, Dopri5Options, StepController};
+pub use dopri5::{Dopri5, Dopri5Options, MIN_RTOL, StepController};
 pub use rk4::Rk4;
 
 use crate::SimError;

@@ -1,19 +1,14 @@
 //! A general planar scenario: any planar arm (horizontal or vertical plane),
 //! a planar task, joint-limit avoidance (66) and a sum-of-sines reference that
 //! starts at the arm's tip, built into a ready closed loop.
-//!
-//! The assembly shared with the paper's scenario ([`crate::paper`]) lives here
-//! too: the admissible set, the controller, `φ̂(t0)`, `Γ(t0) = γ I` and the
-//! initial state, for any model that is both plant and controller model.
 
+use crate::assembly::{Adaptation, assemble, starting_sines};
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::paper::{InitialEstimate, ScenarioError};
-use crate::{SineTerm, SumOfSines, Trajectory};
-use faer::{Col, Mat};
-use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits};
-use selfmotion_estimation::{AdmissibleSet, Update};
-use selfmotion_kinematics::{PlanarTask, PlanarTaskMap, TaskMap};
-use selfmotion_model::{Dynamics, InertiaCertificate, PlanarArm, PlanarLink, Plane};
+use crate::{InitialEstimate, ScenarioError, SineTerm, SumOfSines};
+use selfmotion_control::{Gains, JointLimits};
+use selfmotion_estimation::Update;
+use selfmotion_kinematics::{PlanarTask, PlanarTaskMap};
+use selfmotion_model::{PlanarArm, PlanarLink, Plane};
 
 /// A closed loop built by [`PlanarScenario::build`]: plant and controller
 /// model both the general planar arm, a planar task, joint limits (66) and a
@@ -35,8 +30,7 @@ pub type PlanarLoop = ClosedLoop<PlanarArm, PlanarArm, PlanarTaskMap, JointLimit
 /// use selfmotion_estimation::Update;
 /// use selfmotion_kinematics::PlanarTask;
 /// use selfmotion_model::{PlanarLink, Plane};
-/// use selfmotion_sim::paper::InitialEstimate;
-/// use selfmotion_sim::{PlanarScenario, SineTerm, Trajectory};
+/// use selfmotion_sim::{InitialEstimate, PlanarScenario, SineTerm, Trajectory};
 ///
 /// let link = |length: f64, mass: f64| PlanarLink {
 ///     length,
@@ -76,7 +70,7 @@ pub type PlanarLoop = ClosedLoop<PlanarArm, PlanarArm, PlanarTaskMap, JointLimit
 ///     tip[1] += l * q.sin();
 /// }
 /// assert!((x[0] - tip[0]).abs() < 1e-15 && (x[1] - tip[1]).abs() < 1e-15);
-/// # Ok::<(), selfmotion_sim::paper::ScenarioError>(())
+/// # Ok::<(), selfmotion_sim::ScenarioError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanarScenario {
@@ -153,103 +147,4 @@ impl PlanarScenario {
             |x0| starting_sines(x0, &self.trajectory),
         )
     }
-}
-
-/// The sum of `terms` shifted to start at `x0` at t = 0: offsets
-/// `x0ᵢ − Σ_{k on i} aₖ sin ψₖ`, so `x_d(0) = x0`.
-pub(crate) fn starting_sines(x0: &[f64], terms: &[SineTerm]) -> Result<SumOfSines, ScenarioError> {
-    // Validates the terms (coordinates, finiteness) before they are summed.
-    SumOfSines::new(x0.to_vec(), terms.to_vec())?;
-    let mut offsets = x0.to_vec();
-    for term in terms {
-        offsets[term.coordinate] -= term.amplitude * term.phase.sin();
-    }
-    Ok(SumOfSines::new(offsets, terms.to_vec())?)
-}
-
-/// A loop with joint limits whose plant and controller model are the same `A`, task map `T`.
-pub(crate) type SameModelLoop<A, T, R> = ClosedLoop<A, A, T, JointLimits, R>;
-
-/// A built [`SameModelLoop`] with its initial state.
-pub(crate) type LoopAndState<A, T, R> = (SameModelLoop<A, T, R>, Vec<f64>);
-
-/// The adaptation choices every ready-made scenario shares.
-pub(crate) struct Adaptation<'a> {
-    /// Controller gains.
-    pub(crate) gains: Gains,
-    /// Update law.
-    pub(crate) update: Update,
-    /// Margin μ of the admissible set (kg·m²).
-    pub(crate) margin: f64,
-    /// Boundary layer ε of the projection (kg·m²).
-    pub(crate) boundary_layer: f64,
-    /// φ̂(t0).
-    pub(crate) initial_estimate: &'a InitialEstimate,
-    /// `Γ(t0) = gamma0 · I_p`.
-    pub(crate) gamma0: f64,
-}
-
-/// Builds the loop of `arm` as both plant and controller model (true
-/// parameters `phi`, admissible set from `certificate`), with the
-/// `task` map, joint `limits`, the reference made by `trajectory` from the tip
-/// `x(θ0)`, and the initial state at t0 = 0 from `θ0`, `θ̇0`, φ̂(t0) and
-/// `Γ(t0) = γ I`.
-pub(crate) fn assemble<A, T, R>(
-    arm: A,
-    phi: Col<f64>,
-    certificate: InertiaCertificate,
-    task: T,
-    limits: JointLimits,
-    adaptation: &Adaptation<'_>,
-    theta0: &[f64],
-    dtheta0: &[f64],
-    trajectory: impl FnOnce(&[f64]) -> Result<R, ScenarioError>,
-) -> Result<LoopAndState<A, T, R>, ScenarioError>
-where
-    A: Dynamics + Clone,
-    T: TaskMap + Clone,
-    R: Trajectory,
-{
-    let set = AdmissibleSet::new(certificate, adaptation.margin, adaptation.boundary_layer)
-        .map_err(|e| LoopError::Control(e.into()))?;
-    let controller = Controller::new(
-        arm.clone(),
-        task.clone(),
-        limits,
-        adaptation.gains,
-        set,
-        EstimatorChoice {
-            update: adaptation.update,
-        },
-    )
-    .map_err(LoopError::Control)?;
-    let p = arm.num_parameters();
-    let phi_hat0 = match adaptation.initial_estimate {
-        InitialEstimate::Fraction(f) => Col::from_fn(p, |i| f * phi[i]),
-        InitialEstimate::Values(v) if v.len() == p => Col::from_fn(p, |i| v[i]),
-        InitialEstimate::Values(v) => {
-            return Err(ScenarioError::EstimateLength {
-                expected: p,
-                got: v.len(),
-            });
-        }
-    };
-    let theta0 = Col::from_fn(theta0.len(), |i| theta0[i]);
-    let dtheta0 = Col::from_fn(dtheta0.len(), |i| dtheta0[i]);
-    let mut x0 = Col::zeros(task.task_dim());
-    let mut ws = task.workspace();
-    task.position(&mut ws, theta0.as_ref(), x0.as_mut())
-        .map_err(|e| LoopError::Control(e.into()))?;
-    let x0: Vec<f64> = (0..x0.nrows()).map(|i| x0[i]).collect();
-    let trajectory = trajectory(&x0)?;
-    let mut closed_loop = ClosedLoop::new(arm, phi.as_ref(), controller, phi.as_ref(), trajectory)?;
-    let g = adaptation.gamma0;
-    let gamma0 = Mat::from_fn(p, p, |i, j| if i == j { g } else { 0.0 });
-    let y0 = closed_loop.initial_state(
-        theta0.as_ref(),
-        dtheta0.as_ref(),
-        phi_hat0.as_ref(),
-        gamma0.as_ref(),
-    )?;
-    Ok((closed_loop, y0))
 }

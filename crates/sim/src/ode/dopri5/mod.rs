@@ -1,195 +1,20 @@
 //! Dormand–Prince 5(4): an explicit Runge–Kutta pair with error-controlled
 //! steps, FSAL and 4th-order dense output.
 //!
-//! Coefficients from Dormand & Prince (1980) as tabulated in Hairer, Nørsett &
-//! Wanner, *Solving Ordinary Differential Equations I* (2nd ed.), table II.5.2;
-//! dense output and step-size control as in their code DOPRI5 (section II.6 and
-//! II.4, with the PI controller of section IV.2).
+//! The method's coefficients are in `tableau`, its settings in `options`;
+//! dense output and step-size control as in Hairer, Nørsett & Wanner's code
+//! DOPRI5 (*Solving Ordinary Differential Equations I*, 2nd ed., sections
+//! II.6 and II.4, with the PI controller of section IV.2).
+
+mod options;
+mod tableau;
+
+pub use options::{Dopri5Options, MIN_RTOL, StepController};
 
 use super::sampling::Emitter;
 use super::{Control, Integrator, OdeSystem, Outcome, Output, Stats, combine, eval_rhs, start};
 use crate::SimError;
-
-/// Nodes `cᵢ`.
-const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
-
-/// Stage coefficients `aᵢⱼ` (row `i` uses columns `j < i`); row 6 is the 5th-order
-/// solution `bⱼ`, whose derivative is the next step's first stage (FSAL).
-const A: [[f64; 6]; 7] = [
-    [0.0; 6],
-    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
-    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [
-        19372.0 / 6561.0,
-        -25360.0 / 2187.0,
-        64448.0 / 6561.0,
-        -212.0 / 729.0,
-        0.0,
-        0.0,
-    ],
-    [
-        9017.0 / 3168.0,
-        -355.0 / 33.0,
-        46732.0 / 5247.0,
-        49.0 / 176.0,
-        -5103.0 / 18656.0,
-        0.0,
-    ],
-    [
-        35.0 / 384.0,
-        0.0,
-        500.0 / 1113.0,
-        125.0 / 192.0,
-        -2187.0 / 6784.0,
-        11.0 / 84.0,
-    ],
-];
-
-/// Error weights `eⱼ = bⱼ − b̂ⱼ` (5th minus embedded 4th order), over the seven stages.
-const E: [f64; 7] = [
-    71.0 / 57600.0,
-    0.0,
-    -71.0 / 16695.0,
-    71.0 / 1920.0,
-    -17253.0 / 339200.0,
-    22.0 / 525.0,
-    -1.0 / 40.0,
-];
-
-/// Dense-output weights `dⱼ` of the 4th-order continuous extension (Hairer's DOPRI5).
-const D: [f64; 7] = [
-    -12715105075.0 / 11282082432.0,
-    0.0,
-    87487479700.0 / 32700410799.0,
-    -10690763975.0 / 1880347072.0,
-    701980252875.0 / 199316789632.0,
-    -1453857185.0 / 822651844.0,
-    69997945.0 / 29380423.0,
-];
-
-/// How the next step size follows from the error estimate.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum StepController {
-    /// Integral (classic) control: `h_new = h · safety · err^(−1/5)`.
-    Integral,
-    /// Proportional–integral control (Gustafsson; Hairer & Wanner IV.2):
-    /// `h_new = h · safety · err^(−α) · err_prev^β`, with `α = 1/5 − 3β/4`.
-    /// Smoother step sequences; `beta = 0.04` is DOPRI5's default.
-    ProportionalIntegral {
-        /// β, in `[0, 0.2)`; 0 gives [`StepController::Integral`]. Usual value 0.04.
-        beta: f64,
-    },
-}
-
-impl StepController {
-    /// `β` of the controller.
-    fn beta(self) -> f64 {
-        match self {
-            Self::Integral => 0.0,
-            Self::ProportionalIntegral { beta } => beta,
-        }
-    }
-}
-
-/// Settings of [`Dopri5`], validated by [`Dopri5::new`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Dopri5Options {
-    /// Relative tolerance, finite and ≥ 0. Usual value 1e-6.
-    pub rtol: f64,
-    /// Absolute tolerance (state units), finite and > 0. Usual value 1e-9.
-    ///
-    /// A step is accepted when `sqrt(mean((errᵢ / skᵢ)²)) ≤ 1` with
-    /// `skᵢ = atol + rtol · max(|yᵢ(t)|, |yᵢ(t + h)|)`.
-    pub atol: f64,
-    /// Safety factor on the predicted step, in `(0, 1]`. Usual value 0.9.
-    pub safety: f64,
-    /// Smallest step ratio `h_new / h`, in `(0, 1)`. Usual value 0.2.
-    pub min_factor: f64,
-    /// Largest step ratio `h_new / h`, finite and ≥ 1. Usual value 10.
-    pub max_factor: f64,
-    /// Step-size controller. Usual value PI with `beta = 0.04`.
-    pub controller: StepController,
-    /// First step (s), finite and > 0; `None` estimates it (Hairer's starting-step
-    /// algorithm, one extra right-hand-side evaluation). Usual value `None`.
-    pub initial_step: Option<f64>,
-    /// Smallest step (s), finite and ≥ 0; below `max(min_step, 16 ε |t|)` the
-    /// integration fails with [`SimError::StepSizeUnderflow`]. Usual value 0.
-    pub min_step: f64,
-    /// Largest step (s), > 0 (may be infinite). Usual value `f64::INFINITY`.
-    pub max_step: f64,
-    /// Budget of attempted steps (accepted + rejected) per integration, ≥ 1.
-    /// Usual value 100 000.
-    pub max_steps: usize,
-    /// Fixed step (s), finite and > 0: every step is accepted whatever its error
-    /// estimate (the last one is shortened to end on `t1`). For convergence
-    /// studies; `None` (the usual value) keeps the error control.
-    pub fixed_step: Option<f64>,
-}
-
-impl Default for Dopri5Options {
-    fn default() -> Self {
-        Self {
-            rtol: 1e-6,
-            atol: 1e-9,
-            safety: 0.9,
-            min_factor: 0.2,
-            max_factor: 10.0,
-            controller: StepController::ProportionalIntegral { beta: 0.04 },
-            initial_step: None,
-            min_step: 0.0,
-            max_step: f64::INFINITY,
-            max_steps: 100_000,
-            fixed_step: None,
-        }
-    }
-}
-
-impl Dopri5Options {
-    /// Checks every setting against its documented range.
-    fn validate(&self) -> Result<(), SimError> {
-        let bad = |name, value, why| Err(SimError::InvalidOption { name, value, why });
-        if !(self.rtol.is_finite() && self.rtol >= 0.0) {
-            return bad("rtol", self.rtol, "must be finite and >= 0");
-        }
-        if !(self.atol.is_finite() && self.atol > 0.0) {
-            return bad("atol", self.atol, "must be finite and > 0");
-        }
-        if !(self.safety > 0.0 && self.safety <= 1.0) {
-            return bad("safety", self.safety, "must be in (0, 1]");
-        }
-        if !(self.min_factor > 0.0 && self.min_factor < 1.0) {
-            return bad("min_factor", self.min_factor, "must be in (0, 1)");
-        }
-        if !(self.max_factor.is_finite() && self.max_factor >= 1.0) {
-            return bad("max_factor", self.max_factor, "must be finite and >= 1");
-        }
-        let beta = self.controller.beta();
-        if !(0.0..0.2).contains(&beta) {
-            return bad("beta", beta, "must be in [0, 0.2)");
-        }
-        for (name, step) in [
-            ("initial_step", self.initial_step),
-            ("fixed_step", self.fixed_step),
-        ] {
-            if let Some(h) = step {
-                if !(h.is_finite() && h > 0.0) {
-                    return bad(name, h, "must be finite and > 0");
-                }
-            }
-        }
-        if !(self.min_step.is_finite() && self.min_step >= 0.0) {
-            return bad("min_step", self.min_step, "must be finite and >= 0");
-        }
-        if !(self.max_step > 0.0 && self.max_step >= self.min_step) {
-            return bad("max_step", self.max_step, "must be > 0 and >= min_step");
-        }
-        if self.max_steps == 0 {
-            return bad("max_steps", 0.0, "must be >= 1");
-        }
-        Ok(())
-    }
-}
+use tableau::{A, C, D, E};
 
 /// Dormand–Prince 5(4) integrator with its buffers for one state dimension.
 ///
@@ -263,6 +88,12 @@ impl Dopri5 {
         let y = &self.y;
         let d0 = weighted_rms(rtol, atol, |i| y[i], y, y);
         let d1 = weighted_rms(rtol, atol, |i| self.k[0][i], y, y);
+        // A non-finite derivative at or next to y₀ leaves no step size (the
+        // estimate would be NaN, and NaN.min(max_step) = max_step): report it
+        // at t0, with h = 0 for the derivative at y₀ itself.
+        if !d1.is_finite() {
+            return Err(SimError::NonFiniteState { t: t0, h: 0.0 });
+        }
         let h0 = if d0 < 1e-5 || d1 < 1e-5 {
             1e-6
         } else {
@@ -274,6 +105,9 @@ impl Dopri5 {
         eval_rhs(system, &mut self.stats, t0 + h0, &self.stage, &mut rest[0])?;
         let (k0, k1) = (&k0[0], &rest[0]);
         let d2 = weighted_rms(rtol, atol, |i| (k1[i] - k0[i]) / h0, &self.y, &self.y);
+        if !d2.is_finite() {
+            return Err(SimError::NonFiniteState { t: t0, h: h0 });
+        }
         let d12 = d1.max(d2);
         let h1 = if d12 <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
@@ -518,12 +352,22 @@ impl Integrator for Dopri5 {
 const MAX_STAGE_RETRIES: usize = 8;
 
 /// Weighted RMS norm `sqrt(mean((vᵢ / skᵢ)²))` with `skᵢ = atol + rtol · max(|aᵢ|, |bᵢ|)`.
+///
+/// When the plain sum of squares overflows (a ratio above about 1e154) it is
+/// recomputed scaled by the largest ratio, so that a finite norm is never
+/// reported as infinite; the plain sum, and so every number of a run that
+/// does not overflow, is unchanged.
 fn weighted_rms(rtol: f64, atol: f64, v: impl Fn(usize) -> f64, a: &[f64], b: &[f64]) -> f64 {
-    let sum: f64 = (0..a.len())
-        .map(|i| {
-            let sk = atol + rtol * a[i].abs().max(b[i].abs());
-            (v(i) / sk).powi(2)
-        })
-        .sum();
-    (sum / a.len() as f64).sqrt()
+    let ratio = |i: usize| v(i) / (atol + rtol * a[i].abs().max(b[i].abs()));
+    let n = a.len() as f64;
+    let sum: f64 = (0..a.len()).map(|i| ratio(i).powi(2)).sum();
+    if sum.is_finite() {
+        return (sum / n).sqrt();
+    }
+    let largest = (0..a.len()).map(|i| ratio(i).abs()).fold(0.0, f64::max);
+    if !largest.is_finite() {
+        return largest;
+    }
+    let scaled: f64 = (0..a.len()).map(|i| (ratio(i) / largest).powi(2)).sum();
+    largest * (scaled / n).sqrt()
 }

@@ -1,0 +1,64 @@
+//! The Butcher tableau of Dormand & Prince (1980), its error weights and the
+//! dense-output weights of Hairer's DOPRI5.
+//!
+//! Coefficients as tabulated in Hairer, Nørsett & Wanner, *Solving Ordinary
+//! Differential Equations I* (2nd ed.), table II.5.2; dense output of their
+//! code DOPRI5 (section II.6).
+
+/// Nodes `cᵢ`.
+pub(super) const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+
+/// Stage coefficients `aᵢⱼ` (row `i` uses columns `j < i`); row 6 is the 5th-order
+/// solution `bⱼ`, whose derivative is the next step's first stage (FSAL).
+pub(super) const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+];
+
+/// Error weights `eⱼ = bⱼ − b̂ⱼ` (5th minus embedded 4th order), over the seven stages.
+pub(super) const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
+/// Dense-output weights `dⱼ` of the 4th-order continuous extension (Hairer's DOPRI5).
+pub(super) const D: [f64; 7] = [
+    -12715105075.0 / 11282082432.0,
+    0.0,
+    87487479700.0 / 32700410799.0,
+    -10690763975.0 / 1880347072.0,
+    701980252875.0 / 199316789632.0,
+    -1453857185.0 / 822651844.0,
+    69997945.0 / 29380423.0,
+];
