@@ -52,10 +52,11 @@ impl Table {
     }
 
     /// Writes the table as CSV with a header line (values in Rust's shortest
-    /// round-trip form, so a reader recovers them exactly).
+    /// round-trip form, so a reader recovers them exactly), then flushes
+    /// `out`, so that a buffered writer's last write is not lost on drop.
     ///
     /// # Errors
-    /// I/O errors of `out`.
+    /// I/O errors of `out`, those of the final flush included.
     pub fn write_csv<W: Write>(&self, mut out: W) -> io::Result<()> {
         writeln!(out, "{}", self.columns.join(","))?;
         for row in &self.rows {
@@ -69,7 +70,7 @@ impl Table {
             }
             out.write_all(b"\n")?;
         }
-        Ok(())
+        out.flush()
     }
 }
 
