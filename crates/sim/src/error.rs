@@ -92,6 +92,21 @@ pub enum SimError<E = Infallible> {
         /// The number given.
         got: usize,
     },
+    /// A recording would hold more values than [`crate::MAX_RECORDED_VALUES`]:
+    /// refused before anything is allocated (for example a sample interval of
+    /// 1e-300 s).
+    #[error(
+        "{samples:e} samples of {values_per_sample} values each exceed the recording limit of {limit} samples (at most {} values)",
+        crate::MAX_RECORDED_VALUES
+    )]
+    TooManySamples {
+        /// The number of samples asked for (an `f64`: it can exceed every integer type).
+        samples: f64,
+        /// The values recorded per sample.
+        values_per_sample: usize,
+        /// The most samples of that size a recording may hold.
+        limit: usize,
+    },
     /// The adaptive step fell below the smallest allowed step at time `t` (s):
     /// the problem is stiff or has a singularity near `t`.
     #[error("step size {h} s fell below the minimum {h_min} s at t = {t} s")]
@@ -175,6 +190,15 @@ impl SimError {
             },
             Self::OutOfRange { what, index, len } => SimError::OutOfRange { what, index, len },
             Self::TooFew { what, min, got } => SimError::TooFew { what, min, got },
+            Self::TooManySamples {
+                samples,
+                values_per_sample,
+                limit,
+            } => SimError::TooManySamples {
+                samples,
+                values_per_sample,
+                limit,
+            },
             Self::StepSizeUnderflow { t, h, h_min } => SimError::StepSizeUnderflow { t, h, h_min },
             Self::TooManySteps { t, max_steps } => SimError::TooManySteps { t, max_steps },
             Self::NonFiniteState { t, h } => SimError::NonFiniteState { t, h },

@@ -81,6 +81,6 @@ pub use ode::{
     StepController,
 };
 pub use planar_scenario::{PlanarLoop, PlanarScenario};
-pub use record::{Table, column_names};
+pub use record::{MAX_RECORDED_VALUES, Table, column_names, recording_samples};
 pub use run::{Recording, simulate, simulate_sampled};
 pub use trajectory::{CubicSpline, PaperTrajectory, SineTerm, SplineEnds, SumOfSines, Trajectory};

@@ -2,12 +2,63 @@
 //! controller's diagnostics, as a table with named columns and as CSV.
 
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::{OdeSystem, Trajectory};
+use crate::ode::grid_intervals;
+use crate::{OdeSystem, SimError, Trajectory};
 use faer::ColRef;
 use selfmotion_control::SubTask;
 use selfmotion_kinematics::TaskMap;
 use selfmotion_model::Dynamics;
 use std::io::{self, Write};
+
+/// The most `f64` values one recording may hold: 2²⁷, 1 GiB. [`simulate`]
+/// (which keeps each sample's state and its row) checks it with
+/// [`recording_samples`] before it allocates anything; a sampled-data run can
+/// do the same with the values it keeps per period.
+///
+/// At this limit the paper's loop (167 values per sample: its state and 39
+/// columns) records up to about 804 000 samples, 8 000 s at the
+/// reproduction's 0.01 s; a loop on the Panda (p = 77, whose state holds the
+/// 77×77 information matrix) about 20 000, 200 s at 0.01 s.
+///
+/// [`simulate`]: crate::simulate
+pub const MAX_RECORDED_VALUES: usize = 1 << 27;
+
+/// The number of samples of the grid `t0 + k·dt ≤ t1` (s), each of
+/// `values_per_sample` values, checked against [`MAX_RECORDED_VALUES`]
+/// before anything is allocated.
+///
+/// # Errors
+/// [`SimError::InvalidTimeSpan`] unless `t0 < t1`, both finite;
+/// [`SimError::InvalidSampleInterval`] unless `dt` is finite and `> 0`;
+/// [`SimError::TooManySamples`] when the samples would hold more than
+/// [`MAX_RECORDED_VALUES`] values.
+pub fn recording_samples(
+    t0: f64,
+    t1: f64,
+    dt: f64,
+    values_per_sample: usize,
+) -> Result<usize, SimError> {
+    if !(t0.is_finite() && t1.is_finite() && t0 < t1) {
+        return Err(SimError::InvalidTimeSpan { t0, t1 });
+    }
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(SimError::InvalidSampleInterval {
+            dt,
+            why: "must be finite and > 0",
+        });
+    }
+    let samples = grid_intervals(t0, t1, dt) + 1.0;
+    let limit = MAX_RECORDED_VALUES / values_per_sample.max(1);
+    if samples > limit as f64 {
+        return Err(SimError::TooManySamples {
+            samples,
+            values_per_sample,
+            limit,
+        });
+    }
+    // In range: `samples` is a whole number at most `limit`.
+    Ok(samples as usize)
+}
 
 /// A table of samples: one row per sample time, one named column per signal.
 #[derive(Debug, Clone, Default, PartialEq)]

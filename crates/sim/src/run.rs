@@ -1,7 +1,7 @@
 //! Running a closed loop to a recording: integrate, sample on a grid, tabulate.
 
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::record::{Table, column_names};
+use crate::record::{Table, column_names, recording_samples};
 use crate::{
     Control, Dopri5, Dopri5Options, Integrator, OdeSystem, Output, SimError, Stats, Trajectory,
 };
@@ -37,7 +37,9 @@ impl Recording {
 ///
 /// # Errors
 /// Only for bad arguments that prevent any integration (options, time span,
-/// sample interval, `y0` length); failures during the run go to the recording.
+/// sample interval, `y0` length) and for a recording larger than
+/// [`crate::MAX_RECORDED_VALUES`] ([`SimError::TooManySamples`], checked
+/// before anything is allocated); failures during the run go to the recording.
 pub fn simulate<P, D, T, S, R>(
     closed_loop: &mut ClosedLoop<P, D, T, S, R>,
     y0: &[f64],
@@ -53,8 +55,12 @@ where
     S: SubTask,
     R: Trajectory,
 {
+    let c = closed_loop.controller();
+    let columns = column_names(c.dof(), c.task_dim(), c.num_parameters()).len();
+    let count = recording_samples(t0, t1, sample_dt, closed_loop.dim() + columns)
+        .map_err(SimError::widen)?;
     let mut solver = Dopri5::new(closed_loop.dim(), options).map_err(SimError::widen)?;
-    let mut samples: Vec<(f64, Vec<f64>)> = Vec::new();
+    let mut samples: Vec<(f64, Vec<f64>)> = Vec::with_capacity(count);
     let result = solver.integrate(
         closed_loop,
         t0,

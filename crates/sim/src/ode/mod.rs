@@ -24,6 +24,8 @@ mod dopri5;
 mod rk4;
 mod sampling;
 
+pub(crate) use sampling::grid_intervals;
+
 pub use dopri5::{Dopri5, Dopri5Options, MIN_RTOL, StepController};
 pub use rk4::Rk4;
 

@@ -6,6 +6,13 @@ use crate::SimError;
 /// Relative slack under which the last grid time counts as `t1` (rounding of `t0 + k·dt`).
 const GRID_END_SLACK: f64 = 1e-12;
 
+/// The number of whole sample intervals `dt` in `[t0, t1]`, the last one
+/// allowed to end up to a relative `GRID_END_SLACK` after `t1`: the grid
+/// `t0 + k·dt` has `grid_intervals + 1` samples (`floor`, as an `f64`).
+pub(crate) fn grid_intervals(t0: f64, t1: f64, dt: f64) -> f64 {
+    ((t1 - t0) / dt * (1.0 + GRID_END_SLACK)).floor()
+}
+
 /// The sample schedule of one integration.
 #[derive(Debug, Clone, Copy)]
 pub(super) enum Emitter {
@@ -36,14 +43,13 @@ impl Emitter {
                         why: "must be finite and > 0",
                     });
                 }
-                let intervals = (t1 - t0) / dt * (1.0 + GRID_END_SLACK);
                 Ok(Self::Grid {
                     t0,
                     dt,
                     t1,
                     next: 0,
                     // Saturating conversion: a grid of 2^64 samples is never exhausted anyway.
-                    last: intervals.floor() as u64,
+                    last: grid_intervals(t0, t1, dt) as u64,
                 })
             }
         }
