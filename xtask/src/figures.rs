@@ -6,8 +6,6 @@
 //! equal scales on both axes (Fig. 1: desired path against the tip's path).
 //! Text uses the DejaVu Sans font embedded by the `dejavu` crate and registered with
 //! plotters once per process, so no system font is needed.
-// The reproduce command (main.rs) is the caller; until it lands only the tests use this.
-#![cfg_attr(not(test), allow(dead_code))]
 
 use std::fmt;
 use std::ops::Range;

@@ -1,9 +1,5 @@
-//! `cargo xtask demo`: the 7-joint Franka Panda (p = 77) tracking a circle
-//! with its tool from a wrong estimate, with the joint-limit sub-task and
-//! without it; CSV, figures and report.md (`demo_report`).
+//! The runs of the demo and what is measured on them.
 
-use crate::demo_options::DemoOptions;
-use crate::demo_report;
 use selfmotion::sim::{
     ChainScenario, ChainSetup, Dopri5Options, Recording, RobotSource, Table, simulate,
 };
@@ -21,7 +17,7 @@ pub const GAMMA0: f64 = 0.02;
 /// Joint speed (rad/s) beyond which a run is stopped as diverged (the
 /// Panda's own limits are 2.2–2.6 rad/s).
 pub const SPEED_LIMIT: f64 = 20.0;
-/// Step budget of one run.
+/// Default step budget of one run (`--max-steps`).
 pub const MAX_STEPS: usize = 400_000;
 
 /// The shipped URDF, read from the workspace (the facade is the only crate
@@ -116,11 +112,6 @@ impl DemoRun {
             .collect()
     }
 
-    /// Whether every recorded value is finite.
-    pub fn all_finite(&self) -> bool {
-        self.table().rows().iter().flatten().all(|v| v.is_finite())
-    }
-
     /// Last sample time.
     pub fn t_end(&self) -> f64 {
         self.col("t").last().copied().unwrap_or(0.0)
@@ -136,8 +127,9 @@ fn max_abs(values: impl IntoIterator<Item = f64>) -> f64 {
     values.into_iter().fold(0.0, |a, v| a.max(v.abs()))
 }
 
-/// Runs the Panda scenario with `k_s` over [0, `t1`].
-pub fn run(k_s: f64, t1: f64) -> Result<DemoRun, String> {
+/// Runs the Panda scenario with `k_s` over [0, `t1`] with a budget of
+/// `max_steps` integrator steps.
+pub fn run(k_s: f64, t1: f64, max_steps: usize) -> Result<DemoRun, String> {
     let name = format!("panda_ks{k_s}");
     let scenario = ChainScenario::panda(RobotSource::File(panda_urdf()), k_s, GAMMA0)
         .map_err(|e| format!("{name}: {e}"))?;
@@ -154,7 +146,7 @@ pub fn run(k_s: f64, t1: f64) -> Result<DemoRun, String> {
     let options = Dopri5Options {
         rtol: RTOL,
         atol: ATOL,
-        max_steps: MAX_STEPS,
+        max_steps,
         ..Default::default()
     };
     let start = Instant::now();
@@ -277,49 +269,4 @@ pub fn identities(run: &DemoRun) -> Identities {
         v1: residual(&v_res, v_scale),
         v1_time,
     }
-}
-
-/// `cargo xtask demo`: runs both configurations (one thread each), writes
-/// everything, and returns whether every run completed with finite values and
-/// every identity held.
-pub fn demo(o: &DemoOptions) -> Result<bool, String> {
-    let start = Instant::now();
-    std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
-    let (with, without) = std::thread::scope(|s| {
-        let with = s.spawn(|| run(2.0, o.t1));
-        let without = s.spawn(|| run(0.0, o.t1));
-        (with.join(), without.join())
-    });
-    let with = with.map_err(|_| "the k_s = 2 run panicked".to_string())??;
-    let without = without.map_err(|_| "the k_s = 0 run panicked".to_string())??;
-    for r in [&with, &without] {
-        let path = o.out.join(format!("{}.csv", r.name));
-        let file = std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        r.table()
-            .write_csv(std::io::BufWriter::new(file))
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        println!("wrote {}", path.display());
-    }
-    let identities_hold = demo_report::write(&o.out, &with, &without, start.elapsed())?;
-    println!("wrote {}", o.out.join("report.md").display());
-    if let Some(docs) = &o.docs {
-        crate::copy_docs(&o.out, docs)?;
-        println!("refreshed the figures and report in {}", docs.display());
-    }
-    println!("done in {:.2} s", start.elapsed().as_secs_f64());
-    let mut ok = identities_hold;
-    if !identities_hold {
-        eprintln!("a closed-loop identity exceeded its tolerance: see report.md");
-    }
-    for r in [&with, &without] {
-        if let Some(e) = &r.recording.failure {
-            eprintln!("run {} stopped at t = {:.3} s: {e}", r.name, r.t_end());
-            ok = false;
-        }
-        if !r.all_finite() {
-            eprintln!("run {} recorded a non-finite value", r.name);
-            ok = false;
-        }
-    }
-    Ok(ok)
 }

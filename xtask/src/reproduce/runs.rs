@@ -1,8 +1,9 @@
 //! The runs of the reproduction and what is measured on them.
 
+use super::options::Options;
 use selfmotion::sim::InitialEstimate;
 use selfmotion::sim::paper::{PaperOptions, paper_loop, true_parameters};
-use selfmotion::sim::{Dopri5Options, Recording, SimError, Table, simulate};
+use selfmotion::sim::{Dopri5Options, Recording, Table, simulate};
 use std::time::{Duration, Instant};
 
 /// Sample interval of the recordings (s).
@@ -11,10 +12,11 @@ pub const SAMPLE_DT: f64 = 0.01;
 pub const PAPER_END: f64 = 40.0;
 /// End of the extended window (s).
 pub const EXTENDED_END: f64 = 100.0;
-/// Step budget of one run: a run whose solution escapes makes the adaptive
-/// step shrink without end; the budget ends it (a few seconds of CPU). The
-/// paper's runs need about 20 000 steps per 100 s at rtol = 1e-9 and about
-/// 70 000 at 1e-10, so a stop on this budget means a collapsing step.
+/// Default step budget of one run (`--max-steps`): a run whose solution
+/// escapes makes the adaptive step shrink without end; the budget ends it (a
+/// few seconds of CPU). The paper's runs need about 20 000 steps per 100 s at
+/// rtol = 1e-9 and about 70 000 at 1e-10, so a stop on this budget means a
+/// collapsing step.
 pub const MAX_STEPS: usize = 200_000;
 
 /// One closed-loop run.
@@ -48,14 +50,15 @@ impl Run {
     }
 }
 
-/// Runs the paper's loop with `estimate` and `k_s` over [0, `t1`].
+/// Runs the paper's loop with `estimate` and `k_s` over [0, `t1`], with the
+/// tolerance and step budget of `o`.
 pub fn run(
     name: &str,
     configuration: &str,
     estimate: InitialEstimate,
     k_s: f64,
     t1: f64,
-    rtol: f64,
+    o: &Options,
 ) -> Result<Run, String> {
     let mut options = PaperOptions {
         initial_estimate: estimate,
@@ -64,9 +67,9 @@ pub fn run(
     options.gains = options.gains.with_k_s(k_s).map_err(|e| e.to_string())?;
     let (mut closed_loop, y0) = paper_loop(&options).map_err(|e| format!("{name}: {e}"))?;
     let integrator = Dopri5Options {
-        rtol,
-        atol: 1e-3 * rtol,
-        max_steps: MAX_STEPS,
+        rtol: o.rtol,
+        atol: 1e-3 * o.rtol,
+        max_steps: o.max_steps,
         ..Default::default()
     };
     let start = Instant::now();
@@ -79,34 +82,6 @@ pub fn run(
         recording,
         elapsed: start.elapsed(),
     })
-}
-
-/// Whether a run failed: the loop returned an error or its state became
-/// non-finite. Ending on the step budget or a step-size underflow (the
-/// solution entering a transient the explicit integrator cannot follow) is a
-/// result, not a failure.
-pub fn failed(run: &Run) -> bool {
-    matches!(
-        run.recording.failure,
-        Some(SimError::System { .. } | SimError::Callback { .. } | SimError::NonFiniteState { .. })
-    )
-}
-
-/// Why a run stopped, in words (empty if it completed).
-pub fn stop_reason(run: &Run) -> String {
-    match &run.recording.failure {
-        None => String::new(),
-        Some(e) => {
-            let mut text = e.to_string();
-            let mut source = std::error::Error::source(e);
-            while let Some(s) = source {
-                text.push_str(": ");
-                text.push_str(&s.to_string());
-                source = s.source();
-            }
-            text
-        }
-    }
 }
 
 /// The residuals of the closed-loop identities of ERRATA.md on a run, with

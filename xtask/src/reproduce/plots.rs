@@ -1,7 +1,7 @@
 //! The reproduction's figures, built from the recorded runs.
 
+use super::runs::Run;
 use crate::figures::{Axes, Figure, Series, render};
-use crate::runs::Run;
 use selfmotion::sim::paper::{LIMITS_MAX, LIMITS_MIN};
 use std::path::Path;
 

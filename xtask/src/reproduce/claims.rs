@@ -1,6 +1,6 @@
 //! The claims of the paper's section 7, measured on a pair of runs.
 
-use crate::runs::Run;
+use super::runs::Run;
 use selfmotion::sim::paper::{LIMITS_MAX, LIMITS_MIN};
 
 /// Threshold for "the tracking error goes to zero": max |e| over the last 10 %
