@@ -29,7 +29,8 @@ pub struct DemoArgs {
     #[command(flatten)]
     pub output: OutputArgs,
     /// End of the runs in s
-    #[arg(long, value_name = "S", default_value_t = DEFAULT_T1, value_parser = parse_t1)]
+    #[arg(long, value_name = "S", default_value_t = DEFAULT_T1, value_parser = parse_t1,
+          allow_hyphen_values = true)]
     pub t1: f64,
     /// Step budget of each run (accepted + rejected steps)
     #[arg(long, value_name = "N", default_value_t = MAX_STEPS,

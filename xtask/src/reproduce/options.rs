@@ -71,11 +71,13 @@ pub struct ReproduceArgs {
     pub output: OutputArgs,
     /// The protocol's initial estimate: half | exact | a fraction f
     /// (phi_hat = f*phi) | 9 comma-separated numbers
-    #[arg(long, value_name = "E", default_value = "half", value_parser = parse_estimate)]
+    #[arg(long, value_name = "E", default_value = "half", value_parser = parse_estimate,
+          allow_hyphen_values = true)]
     pub initial_estimate: Estimate,
     /// Integrator relative tolerance, in [2.2e-15, 0.01) (absolute tolerance
     /// 1e-3 * R)
-    #[arg(long, value_name = "R", default_value_t = 1e-9, value_parser = parse_rtol)]
+    #[arg(long, value_name = "R", default_value_t = 1e-9, value_parser = parse_rtol,
+          allow_hyphen_values = true)]
     pub rtol: f64,
     /// Only the [0, 40] s or the [0, 100] s window [default: both, from
     /// [0, 100] s runs]
