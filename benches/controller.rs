@@ -14,7 +14,7 @@ use faer::{Col, Mat};
 use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits, Reference, SubTask};
 use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings};
 use selfmotion_kinematics::{PlanarTask, PlanarTaskMap, TaskMap};
-use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
+use selfmotion_linalg::smallest_eigenvalue::SmallestEigenvalue;
 use selfmotion_model::{Dynamics, InertiaCertificate, PaperArm, PlanarArm, PlanarLink, Plane};
 use std::hint::black_box;
 

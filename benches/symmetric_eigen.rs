@@ -1,4 +1,4 @@
-//! The Jacobi eigen-solver of `selfmotion_model::symmetric_eigen` against
+//! The Jacobi eigen-solver of `selfmotion_linalg::symmetric_eigen` against
 //! faer's self-adjoint EVD on well-conditioned SPD matrices of sizes 3, 7, 8
 //! and 16, eigenvalues only and with eigenvectors: where the crossover lies;
 //! and `SmallestEigenvalue` (tridiagonal reduction + Laguerre), for when only
@@ -9,8 +9,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self, ComputeEigenvectors};
 use faer::{Col, Mat, Par};
-use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
-use selfmotion_model::symmetric_eigen::eigen_in_place;
+use selfmotion_linalg::smallest_eigenvalue::SmallestEigenvalue;
+use selfmotion_linalg::symmetric_eigen::eigen_in_place;
 use std::hint::black_box;
 
 /// A deterministic SPD k×k test matrix `G Gᵀ + k I`.

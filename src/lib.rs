@@ -6,5 +6,6 @@
 pub use selfmotion_control as control;
 pub use selfmotion_estimation as estimation;
 pub use selfmotion_kinematics as kinematics;
+pub use selfmotion_linalg as linalg;
 pub use selfmotion_model as model;
 pub use selfmotion_sim as sim;

@@ -9,10 +9,10 @@ use crate::{ControlError, Gains, SubTask, SubTaskEval, SubTaskSignals};
 use faer::{Col, ColRef, Mat, MatRef};
 use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings, StateLayout, Update};
 use selfmotion_kinematics::{Redundancy, TaskMap};
+use selfmotion_linalg::check::{check_col, check_shape};
+use selfmotion_linalg::dense::gemv;
+use selfmotion_linalg::smallest_eigenvalue::SmallestEigenvalue;
 use selfmotion_model::Dynamics;
-use selfmotion_model::check::{check_col, check_shape};
-use selfmotion_model::dense::gemv;
-use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
 
 /// The desired task-space trajectory at one instant: `x_d`, `ẋ_d`, `ẍ_d`
 /// (m entries each; m, m/s, m/s²), assumed bounded (section 4).

@@ -2,6 +2,7 @@
 
 use selfmotion_estimation::EstimationError;
 use selfmotion_kinematics::KinematicsError;
+use selfmotion_linalg::LinalgError;
 use selfmotion_model::ModelError;
 use thiserror::Error;
 
@@ -62,4 +63,12 @@ pub enum ControlError {
         /// Its value (or the first non-finite entry of it).
         value: f64,
     },
+}
+
+/// A numerical kernel's failure (a failed argument check), as the model
+/// error of the same name ([`ControlError::Argument`]).
+impl From<LinalgError> for ControlError {
+    fn from(e: LinalgError) -> Self {
+        Self::Argument(ModelError::from(e))
+    }
 }

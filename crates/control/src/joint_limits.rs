@@ -30,8 +30,8 @@
 use crate::ControlError;
 use crate::sub_task::{SubTask, SubTaskEval};
 use faer::{ColMut, ColRef};
+use selfmotion_linalg::check::{check_col, check_shape};
 use selfmotion_model::ModelError;
-use selfmotion_model::check::{check_col, check_shape};
 
 /// Joint-limit sub-task of eq. (66): `β = Πᵢ (1 − θᵢ/θᵢᵐᵃˣ)(θᵢ/θᵢᵐⁱⁿ − 1)`,
 /// positive strictly inside all limits, zero on a limit; limits in rad. Or its

@@ -27,7 +27,7 @@ use crate::ControlError;
 use crate::sub_task::{SubTask, SubTaskEval};
 use faer::{Col, ColRef, Mat, MatMut, MatRef};
 use selfmotion_kinematics::TaskMap;
-use selfmotion_model::check::{check_col, check_shape};
+use selfmotion_linalg::check::{check_col, check_shape};
 
 /// The largest task dimension `m` the manipulability sub-task supports.
 const MAX_TASK_DIM: usize = 6;

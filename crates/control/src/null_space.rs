@@ -3,8 +3,8 @@
 use crate::ControlError;
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{ColMut, ColRef, MatRef};
-use selfmotion_model::check::check_col;
-use selfmotion_model::dense::gemv;
+use selfmotion_linalg::check::check_col;
+use selfmotion_linalg::dense::gemv;
 
 /// Null-space velocity error `ė_N = (I − J⁺J)(g − θ̇)`, eq. (49).
 ///

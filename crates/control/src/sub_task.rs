@@ -27,8 +27,8 @@
 
 use crate::ControlError;
 use faer::{Col, ColRef, Mat};
+use selfmotion_linalg::check::{check_col, check_mat};
 use selfmotion_model::ModelError;
-use selfmotion_model::check::{check_col, check_mat};
 
 /// A sub-task objective `β(θ)` (dimensionless, ≥ 0 where the sub-task is met)
 /// with its gradient and Hessian, the inputs of eqs. (56)–(60).
@@ -93,8 +93,8 @@ impl SubTaskEval {
     /// # Errors
     /// [`ModelError::Dimension`] naming the wrong buffer.
     pub fn check_dof(&self, n: usize) -> Result<(), ControlError> {
-        selfmotion_model::check::check_shape("sub-task gradient", self.gradient.nrows(), 1, n, 1)?;
-        selfmotion_model::check::check_shape(
+        selfmotion_linalg::check::check_shape("sub-task gradient", self.gradient.nrows(), 1, n, 1)?;
+        selfmotion_linalg::check::check_shape(
             "sub-task hessian",
             self.hessian.nrows(),
             self.hessian.ncols(),

@@ -6,8 +6,8 @@
 use crate::ControlError;
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{ColMut, ColRef, MatRef};
-use selfmotion_model::check::check_col;
-use selfmotion_model::dense::gemv;
+use selfmotion_linalg::check::check_col;
+use selfmotion_linalg::dense::gemv;
 
 /// Task-space errors: `e = x_d − x` (17) and `ė = ẋ_d − J θ̇` (its derivative, by eq. 4).
 ///

@@ -34,7 +34,7 @@ use crate::sub_task::{SubTask, SubTaskEval};
 use faer::ColRef;
 use nalgebra::SVector;
 use num_dual::{Dual2SVec64, DualNum, hessian};
-use selfmotion_model::check::check_col;
+use selfmotion_linalg::check::check_col;
 
 /// A sub-task function `β(θ)` of `N` joint angles (rad), written once for
 /// every dual-number type so that its derivatives come from automatic

@@ -1,5 +1,6 @@
 //! The error type of the estimation layer.
 
+use selfmotion_linalg::LinalgError;
 use selfmotion_model::ModelError;
 use thiserror::Error;
 
@@ -113,4 +114,12 @@ pub enum EstimationError {
     /// evaluation) was called before a successful [`crate::Estimator::evaluate`].
     #[error("the estimator has not been evaluated at this state")]
     NotEvaluated,
+}
+
+/// A numerical kernel's failure, as the model error of the same name
+/// ([`EstimationError::Model`]).
+impl From<LinalgError> for EstimationError {
+    fn from(e: LinalgError) -> Self {
+        Self::Model(e.into())
+    }
 }

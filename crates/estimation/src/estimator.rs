@@ -11,8 +11,8 @@ use crate::prediction_error::PredictionError;
 use crate::projection::{AdmissibleSet, positive};
 use core::ops::Range;
 use faer::{Col, ColRef, Mat, MatMut, MatRef};
+use selfmotion_linalg::check::{check_col, check_mat, check_shape};
 use selfmotion_model::Dynamics;
-use selfmotion_model::check::{check_col, check_mat, check_shape};
 
 /// Positions of the estimator's state in its flat slice, for `n` joints and
 /// `p` parameters: `[φ̂ (p), R = Γ⁻¹ (p×p, column-major), P (n×p,

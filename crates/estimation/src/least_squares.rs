@@ -38,8 +38,8 @@ use faer::linalg::matmul::matmul;
 use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::reborrow::ReborrowMut;
 use faer::{Accum, ColMut, ColRef, MatMut, MatRef, Par};
-use selfmotion_model::check::check_shape;
-use selfmotion_model::dense;
+use selfmotion_linalg::check::check_shape;
+use selfmotion_linalg::dense;
 
 /// The parameter update law.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -70,7 +70,6 @@ pub mod filtered_torque;
 pub mod least_squares;
 pub mod prediction_error;
 pub mod projection;
-mod small_spd;
 mod spd_factor;
 mod symmetric_eigen;
 

@@ -8,7 +8,7 @@
 use crate::EstimationError;
 use crate::spd_factor::SpdFactor;
 use faer::{Col, ColRef, Mat, MatRef};
-use selfmotion_model::dense;
+use selfmotion_linalg::dense;
 
 /// Buffers for eq. (33): the factor of `M̂`, `z` (n) and `W` (n×p).
 #[derive(Debug)]

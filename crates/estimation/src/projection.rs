@@ -60,12 +60,11 @@
 //! admits both the true and the halved estimate.
 
 use crate::EstimationError;
-use crate::small_spd;
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Col, ColMut, ColRef, Mat};
+use selfmotion_linalg::check::check_col;
+use selfmotion_linalg::{LinalgError, cholesky, dense};
 use selfmotion_model::InertiaCertificate;
-use selfmotion_model::check::check_col;
-use selfmotion_model::dense;
 
 /// Relative tolerance of the symmetry check on the certificate's matrices.
 const SYMMETRY_TOLERANCE: f64 = 1e-12;
@@ -241,8 +240,14 @@ impl AdmissibleSet {
             for e in &block.entries {
                 block.value[(e.row, e.col)] += phi[e.parameter] * e.value;
             }
-            small_spd::invert_in_place(block.value.as_mut(), block.work.as_mut())
-                .map_err(|pivot| EstimationError::BlockNotPositiveDefinite { block: k, pivot })?;
+            cholesky::invert_in_place(block.value.as_mut(), block.work.as_mut()).map_err(|e| {
+                match e {
+                    LinalgError::NotPositiveDefinite { pivot, .. } => {
+                        EstimationError::BlockNotPositiveDefinite { block: k, pivot }
+                    }
+                    e => e.into(),
+                }
+            })?;
             // B⁻² = B⁻ᵀB⁻¹, exactly symmetric.
             dense::gram(block.work.as_mut(), 1.0, block.value.as_ref())?;
             trace += (0..block.value.nrows())

@@ -5,8 +5,8 @@ use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt;
 use faer::reborrow::ReborrowMut;
 use faer::{Mat, MatMut, MatRef, Par, auto};
-use selfmotion_model::check::check_shape;
-use selfmotion_model::{ModelError, dense};
+use selfmotion_linalg::check::check_shape;
+use selfmotion_linalg::{LinalgError, cholesky};
 
 /// Why a matrix has no Cholesky factor: the first failed pivot and the smallest
 /// eigenvalue (computed only on failure, to name how far from definite it is).
@@ -16,19 +16,19 @@ pub(crate) struct NotPositiveDefinite {
     pub(crate) lambda_min: f64,
 }
 
-/// Largest dimension factored by [`dense::cholesky_in_place`]; faer's blocked
+/// Largest dimension factored by [`cholesky::factor_in_place`]; faer's blocked
 /// LLT above. Measured here (best of 7 × 20k): 38 against 64 ns at 3×3, 165
 /// against 184–259 ns at 9×9, 0.87–1.19 against 1.06–1.17 µs at 21×21, and
 /// faer ahead from about 32×32 (2.2 against 1.7–1.9 µs).
 const SMALL_DIM: usize = 24;
 
-/// Largest dimension of a single-vector solve by [`dense::cholesky_solve_in_place`]
+/// Largest dimension of a single-vector solve by [`cholesky::solve_in_place`]
 /// (measured here, one vector: 0.51 against faer's 0.75 µs at 32 rows, 1.98
 /// against 2.43 µs at 77, even at 100, faer ahead at 150).
 const SMALL_SOLVE_DIM: usize = 96;
 
 /// Largest dimension for which every solve, any number of right-hand sides,
-/// goes through [`dense::cholesky_solve_in_place`], whose substitutions run
+/// goes through [`cholesky::solve_in_place`], whose substitutions run
 /// on registers up to 9 rows (`W = M̂⁻¹ Y_f` for n ≤ 9 joints).
 const FIXED_SOLVE_DIM: usize = 9;
 
@@ -82,8 +82,8 @@ impl SpdFactor {
         what: &'static str,
     ) -> Result<(), NotPositiveDefinite> {
         let outcome = if self.l.nrows() <= SMALL_DIM {
-            dense::cholesky_into(self.l.as_mut(), a).map_err(|e| match e {
-                ModelError::NotPositiveDefinite { pivot, .. } => pivot,
+            cholesky::factor_into(self.l.as_mut(), a).map_err(|e| match e {
+                LinalgError::NotPositiveDefinite { pivot, .. } => pivot,
                 _ => 0,
             })
         } else {
@@ -116,7 +116,7 @@ impl SpdFactor {
 
     /// Overwrites `rhs` (dim×k) with `A⁻¹ rhs`, using the last successful
     /// factor. Up to [`FIXED_SOLVE_DIM`] rows, and for a single column of at
-    /// most [`SMALL_SOLVE_DIM`] rows, through the substitutions of [`dense`];
+    /// most [`SMALL_SOLVE_DIM`] rows, through the substitutions of [`cholesky`];
     /// anything else through faer's blocked solve. For the 7×21 right-hand side
     /// `Y_f` the general plain loops took 2.5× faer's instructions, the
     /// register-held ones of 7 rows fewer than faer's (callgrind, 7-link step:
@@ -125,10 +125,10 @@ impl SpdFactor {
     /// # Errors
     /// A wrong number of rows in `rhs`; a non-finite pivot (input with
     /// infinities that the factorization let through).
-    pub(crate) fn solve_in_place(&mut self, mut rhs: MatMut<'_, f64>) -> Result<(), ModelError> {
+    pub(crate) fn solve_in_place(&mut self, mut rhs: MatMut<'_, f64>) -> Result<(), LinalgError> {
         let dim = self.l.nrows();
         if dim <= FIXED_SOLVE_DIM || (rhs.ncols() == 1 && dim <= SMALL_SOLVE_DIM) {
-            return dense::cholesky_solve_in_place(self.l.as_ref(), rhs);
+            return cholesky::solve_in_place(self.l.as_ref(), rhs);
         }
         check_shape(
             "right-hand side",

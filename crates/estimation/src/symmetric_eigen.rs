@@ -1,12 +1,12 @@
 //! Preallocated symmetric eigenvalues, to say how far from definite a matrix
 //! is when its Cholesky factor fails ([`crate::spd_factor`]): the model
-//! layer's [`selfmotion_model::symmetric_eigen::SymmetricEigen`] (Jacobi for
+//! floor's [`selfmotion_linalg::symmetric_eigen::SymmetricEigen`] (Jacobi for
 //! small blocks, faer's EVD for large ones) with this crate's errors.
 
 use crate::EstimationError;
 use faer::MatRef;
-use selfmotion_model::ModelError;
-use selfmotion_model::symmetric_eigen::SymmetricEigen as Solver;
+use selfmotion_linalg::LinalgError;
+use selfmotion_linalg::symmetric_eigen::SymmetricEigen as Solver;
 
 /// Eigenvalues (ascending) of a symmetric `dim`×`dim` matrix,
 /// with every buffer allocated at construction.
@@ -35,7 +35,7 @@ impl SymmetricEigen {
     ) -> Result<(), EstimationError> {
         match self.solver.compute(a) {
             Ok(()) => Ok(()),
-            Err(ModelError::NoConvergence { .. }) => {
+            Err(LinalgError::NoConvergence { .. }) => {
                 Err(EstimationError::EigenNoConvergence { what })
             }
             Err(e) => Err(e.into()),

@@ -5,9 +5,9 @@
 use faer::{ColRef, MatMut};
 use nalgebra::{Matrix3, SMatrix, Vector3};
 use num_dual::DualNum;
-use selfmotion_model::ModelError;
+use selfmotion_linalg::LinalgError;
+use selfmotion_linalg::check::{check_col, check_shape};
 use selfmotion_model::chain::{JointKind, SerialChain};
-use selfmotion_model::check::{check_col, check_shape};
 
 /// The scalars the recursions run on: `f64`, and dual numbers for derivatives.
 pub(crate) trait Real: DualNum<Primitive = f64> + Copy {}
@@ -130,7 +130,7 @@ impl ChainGeometry {
         &self,
         frames: &Frames<f64>,
         theta: ColRef<'_, f64>,
-    ) -> Result<(), ModelError> {
+    ) -> Result<(), LinalgError> {
         let n = self.dof();
         check_shape("workspace", frames.axis.len(), 1, n, 1)?;
         check_col("theta", theta, n)
@@ -142,7 +142,7 @@ impl ChainGeometry {
         what: &'static str,
         out: &MatMut<'_, f64>,
         m: usize,
-    ) -> Result<(), ModelError> {
+    ) -> Result<(), LinalgError> {
         check_shape(what, out.nrows(), out.ncols(), m, self.dof())
     }
 

@@ -7,9 +7,9 @@ use crate::{KinematicsError, TaskMap};
 use faer::{ColMut, ColRef, MatMut};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use num_dual::{Dual64, HyperDual64};
+use selfmotion_linalg::check::{check_col, check_shape};
 use selfmotion_model::ModelError;
 use selfmotion_model::chain::SerialChain;
-use selfmotion_model::check::{check_col, check_shape};
 use selfmotion_model::joint_key::JointKey;
 use std::f64::consts::PI;
 

@@ -1,5 +1,6 @@
 //! The error type of the kinematics layer.
 
+use selfmotion_linalg::LinalgError;
 use selfmotion_model::ModelError;
 use thiserror::Error;
 
@@ -43,4 +44,12 @@ pub enum KinematicsError {
         /// Task coordinates.
         m: usize,
     },
+}
+
+/// A numerical kernel's failure (a failed argument check), as the model
+/// error of the same name ([`KinematicsError::Argument`]).
+impl From<LinalgError> for KinematicsError {
+    fn from(e: LinalgError) -> Self {
+        Self::Argument(ModelError::from(e))
+    }
 }

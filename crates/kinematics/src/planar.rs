@@ -3,8 +3,9 @@
 
 use crate::{KinematicsError, TaskMap};
 use faer::{ColMut, ColRef, MatMut};
+use selfmotion_linalg::LinalgError;
+use selfmotion_linalg::check::{check_col, check_shape};
 use selfmotion_model::ModelError;
-use selfmotion_model::check::{check_col, check_shape};
 use selfmotion_model::joint_key::JointKey;
 
 /// Which task coordinates a [`PlanarTaskMap`] returns.
@@ -143,13 +144,13 @@ impl PlanarTaskMap {
     }
 
     /// Checks `theta` and that `ws` was made by a map with this `n`.
-    fn check_theta(&self, ws: &PlanarWorkspace, theta: ColRef<'_, f64>) -> Result<(), ModelError> {
+    fn check_theta(&self, ws: &PlanarWorkspace, theta: ColRef<'_, f64>) -> Result<(), LinalgError> {
         let n = self.lengths.len();
         check_shape("workspace", ws.cos.len(), 1, n, 1)?;
         check_col("theta", theta, n)
     }
 
-    fn check_out(&self, what: &'static str, out: &MatMut<'_, f64>) -> Result<(), ModelError> {
+    fn check_out(&self, what: &'static str, out: &MatMut<'_, f64>) -> Result<(), LinalgError> {
         check_shape(
             what,
             out.nrows(),

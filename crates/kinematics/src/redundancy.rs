@@ -4,9 +4,9 @@
 
 use crate::KinematicsError;
 use faer::{Mat, MatMut, MatRef};
-use selfmotion_model::check::check_mat;
-use selfmotion_model::dense;
-use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
+use selfmotion_linalg::check::check_mat;
+use selfmotion_linalg::smallest_eigenvalue::SmallestEigenvalue;
+use selfmotion_linalg::{cholesky, dense};
 
 /// Preallocated redundancy resolution for an m×n Jacobian (`n > m ≥ 1`):
 /// [`Redundancy::update`] takes `(J, J̇)` and computes, without allocating,
@@ -165,7 +165,7 @@ impl Redundancy {
         if sigma_min < delta {
             return Err(KinematicsError::Singular { sigma_min, delta });
         }
-        dense::cholesky_in_place(self.gram.as_mut())?;
+        cholesky::factor_in_place(self.gram.as_mut())?;
         self.sigma_min = sigma_min;
         dense::copy(self.jacobian.as_mut(), J)?;
         dense::copy(self.jacobian_rate.as_mut(), Jdot)?;
@@ -177,7 +177,7 @@ impl Redundancy {
 
         // J⁺ = (A⁻¹ J)ᵀ, eq. (5).
         dense::copy(self.solved.as_mut(), J)?;
-        dense::cholesky_solve_in_place(L, self.solved.as_mut())?;
+        cholesky::solve_in_place(L, self.solved.as_mut())?;
         dense::copy(self.pseudo_inverse.as_mut(), self.solved.transpose())?;
         let pinv = self.pseudo_inverse.as_ref();
 

@@ -1,5 +1,6 @@
 //! The error type of the model layer.
 
+use selfmotion_linalg::LinalgError;
 use thiserror::Error;
 
 /// Why a model could not be built or evaluated.
@@ -127,4 +128,33 @@ pub enum ModelError {
         /// What is wrong with it.
         source: Box<ModelError>,
     },
+}
+
+/// Each numerical failure becomes the model error of the same name, with the
+/// same fields.
+impl From<LinalgError> for ModelError {
+    fn from(e: LinalgError) -> Self {
+        match e {
+            LinalgError::Dimension {
+                what,
+                expected_rows,
+                expected_cols,
+                rows,
+                cols,
+            } => Self::Dimension {
+                what,
+                expected_rows,
+                expected_cols,
+                rows,
+                cols,
+            },
+            LinalgError::NonFinite { what, index, value } => Self::NonFinite { what, index, value },
+            LinalgError::NoConvergence { what, iterations } => {
+                Self::NoConvergence { what, iterations }
+            }
+            LinalgError::NotPositiveDefinite { what, pivot, value } => {
+                Self::NotPositiveDefinite { what, pivot, value }
+            }
+        }
+    }
 }

@@ -27,11 +27,11 @@
 //! revolute): a linear matrix inequality in `φ` that keeps `M(θ;φ)` positive
 //! definite for every `θ` (the paper's Remark 4).
 //!
-//! Shared numerical building blocks, used by the upper layers and public for
-//! downstream code: [`check`] (argument checks), [`dense`] (small dense
-//! kernels without faer's per-call cost), [`symmetric_eigen`] (small
-//! symmetric eigen-decompositions), [`smallest_eigenvalue`] (`λ_min`
-//! alone) and [`joint_key`] (the key of the workspaces' per-`θ` caches).
+//! The shared numerics (argument checks, small dense kernels, symmetric
+//! eigen-solvers) are in the floor crate `selfmotion-linalg`, whose
+//! [`LinalgError`](selfmotion_linalg::LinalgError) converts into
+//! [`ModelError`] variant for variant. [`joint_key`] holds the key of the
+//! workspaces' per-`θ` caches.
 //!
 //! # Example
 //! Build the paper's arm, evaluate `M` and the regressor, and check eq. (3),
@@ -72,15 +72,11 @@
 mod absolute_angles;
 mod certificate;
 pub mod chain;
-pub mod check;
-pub mod dense;
 mod dynamics;
 mod error;
 pub mod joint_key;
 mod paper_arm;
 mod planar_arm;
-pub mod smallest_eigenvalue;
-pub mod symmetric_eigen;
 
 pub use certificate::InertiaCertificate;
 pub use chain::{ChainDynamics, ChainWorkspace, Friction};

@@ -7,11 +7,11 @@
 //! derivations agree on the same robot.
 
 use crate::absolute_angles::min_singular_value_squared;
-use crate::check::{check_col, check_shape};
 use crate::joint_key::JointKey;
 use crate::{Dynamics, InertiaCertificate, ModelError, PlanarArm, PlanarLink, Plane};
 use faer::reborrow::ReborrowMut;
 use faer::{Col, ColMut, ColRef, MatMut};
+use selfmotion_linalg::check::{check_col, check_shape};
 
 /// The planar 3-link arm of the paper's section 7, eq. (68), with `φ ∈ R⁹`:
 /// `φ1…φ6` (kg·m²) the inertia parameters, `φ7…φ9` (N·m·s/rad) the viscous
@@ -314,7 +314,7 @@ fn joint(what: &'static str, v: ColRef<'_, f64>) -> Result<[f64; 3], ModelError>
 }
 
 fn check_out(what: &'static str, out: &MatMut<'_, f64>, cols: usize) -> Result<(), ModelError> {
-    check_shape(what, out.nrows(), out.ncols(), 3, cols)
+    Ok(check_shape(what, out.nrows(), out.ncols(), 3, cols)?)
 }
 
 /// Checks `φ ∈ R⁹`.

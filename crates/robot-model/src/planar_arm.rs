@@ -5,11 +5,11 @@
 use crate::absolute_angles::{
     congruence, min_singular_value_squared, prefix_sum, suffix_sum, suffix_sum_columns,
 };
-use crate::check::{check_col, check_shape};
 use crate::joint_key::JointKey;
 use crate::{Dynamics, InertiaCertificate, ModelError};
 use faer::reborrow::ReborrowMut;
 use faer::{Col, ColMut, ColRef, Mat, MatMut};
+use selfmotion_linalg::check::{check_col, check_shape};
 
 /// One rigid link of a planar arm and the revolute joint that drives it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -319,7 +319,13 @@ impl PlanarArm {
         out: &MatMut<'_, f64>,
         cols: usize,
     ) -> Result<(), ModelError> {
-        check_shape(what, out.nrows(), out.ncols(), self.dof(), cols)
+        Ok(check_shape(
+            what,
+            out.nrows(),
+            out.ncols(),
+            self.dof(),
+            cols,
+        )?)
     }
 }
 

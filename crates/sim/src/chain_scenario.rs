@@ -188,6 +188,14 @@ pub enum ChainScenarioError {
     },
 }
 
+/// A failed argument check, as the model error of the same name
+/// ([`ChainScenarioError::Model`]).
+impl From<selfmotion_linalg::LinalgError> for ChainScenarioError {
+    fn from(e: selfmotion_linalg::LinalgError) -> Self {
+        Self::Model(ModelError::from(e))
+    }
+}
+
 fn positive(what: &'static str, value: f64) -> Result<(), ChainScenarioError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
@@ -296,7 +304,7 @@ impl ChainScenario {
             RobotSource::Text(xml) => SerialChain::from_urdf_str(xml, &self.tool)?,
         };
         let n = chain.dof();
-        selfmotion_model::check::check_shape("theta0", self.theta0.len(), 1, n, 1)?;
+        selfmotion_linalg::check::check_shape("theta0", self.theta0.len(), 1, n, 1)?;
         let limits = (0..n)
             .map(|joint| {
                 chain.joints()[joint]
@@ -345,7 +353,7 @@ impl ChainScenario {
         let n = model.dof();
         let estimate = match &self.initial_estimate {
             ChainEstimate::BodyFactors(factors) => {
-                selfmotion_model::check::check_shape("body factors", factors.len(), 1, n, 1)?;
+                selfmotion_linalg::check::check_shape("body factors", factors.len(), 1, n, 1)?;
                 for &f in factors {
                     positive("body factor", f)?;
                 }

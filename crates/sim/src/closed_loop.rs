@@ -7,7 +7,7 @@ use faer::linalg::cholesky::llt;
 use faer::{Col, ColRef, Mat, Par};
 use selfmotion_control::{ControlError, Controller, Reference, SubTask};
 use selfmotion_kinematics::TaskMap;
-use selfmotion_model::check::{check_col, check_mat, check_shape};
+use selfmotion_linalg::check::{check_col, check_mat, check_shape};
 use selfmotion_model::{Dynamics, ModelError};
 use std::ops::Range;
 use thiserror::Error;
@@ -44,6 +44,14 @@ pub enum LoopError {
         /// The task map's `m`.
         task: usize,
     },
+}
+
+/// A failed argument check, as the model error of the same name
+/// ([`LoopError::Plant`]).
+impl From<selfmotion_linalg::LinalgError> for LoopError {
+    fn from(e: selfmotion_linalg::LinalgError) -> Self {
+        Self::Plant(ModelError::from(e))
+    }
 }
 
 /// Where each part of the closed loop's state lies:
@@ -197,7 +205,7 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
         trajectory: R,
     ) -> Result<Self, LoopError> {
         let n = controller.dof();
-        selfmotion_model::check::check_shape("plant joints", plant.dof(), 1, n, 1)?;
+        selfmotion_linalg::check::check_shape("plant joints", plant.dof(), 1, n, 1)?;
         check_col("phi", phi, plant.num_parameters())?;
         check_col("truth", truth, controller.num_parameters())?;
         let m = controller.task_dim();

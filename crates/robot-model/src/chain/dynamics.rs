@@ -5,10 +5,10 @@ use super::SerialChain;
 use super::frames::{Frames, Real};
 use super::regressor::{BODY_PARAMETERS, body_regressor, inertia_matrix};
 use super::rnea::Rnea;
-use crate::check::{check_col, check_shape};
 use crate::{Dynamics, ModelError};
 use faer::{Col, ColMut, ColRef, MatMut};
 use num_dual::Dual64;
+use selfmotion_linalg::check::{check_col, check_shape};
 
 /// The joint friction model of a [`ChainDynamics`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -291,7 +291,13 @@ impl ChainDynamics {
         out: &MatMut<'_, f64>,
         cols: usize,
     ) -> Result<(), ModelError> {
-        check_shape(what, out.nrows(), out.ncols(), self.dof(), cols)
+        Ok(check_shape(
+            what,
+            out.nrows(),
+            out.ncols(),
+            self.dof(),
+            cols,
+        )?)
     }
 }
 

@@ -3,8 +3,8 @@
 
 use faer::{Col, Mat, Side};
 use proptest::prelude::*;
-use selfmotion_model::ModelError;
-use selfmotion_model::symmetric_eigen::{JACOBI_MAX_DIM, SymmetricEigen, eigen_in_place};
+use selfmotion_linalg::LinalgError;
+use selfmotion_linalg::symmetric_eigen::{JACOBI_MAX_DIM, SymmetricEigen, eigen_in_place};
 
 /// The documented sweep bound for k ≤ 8. Measured with the per-entry threshold
 /// over 400 000 matrices of each kind below: random spectra at most 7 sweeps,
@@ -270,7 +270,7 @@ fn rejects_bad_shapes_and_non_finite_entries() {
     let mut wide = Mat::<f64>::zeros(3, 4);
     assert!(matches!(
         eigen_in_place(wide.as_mut(), values.as_mut(), None),
-        Err(ModelError::Dimension {
+        Err(LinalgError::Dimension {
             what: "symmetric matrix",
             ..
         })
@@ -279,7 +279,7 @@ fn rejects_bad_shapes_and_non_finite_entries() {
     let mut short = Col::<f64>::zeros(2);
     assert!(matches!(
         eigen_in_place(a.as_mut(), short.as_mut(), None),
-        Err(ModelError::Dimension {
+        Err(LinalgError::Dimension {
             what: "eigenvalues",
             ..
         })
@@ -287,7 +287,7 @@ fn rejects_bad_shapes_and_non_finite_entries() {
     let mut narrow = Mat::<f64>::zeros(3, 2);
     assert!(matches!(
         eigen_in_place(a.as_mut(), values.as_mut(), Some(narrow.as_mut())),
-        Err(ModelError::Dimension {
+        Err(LinalgError::Dimension {
             what: "eigenvectors",
             ..
         })
@@ -295,7 +295,7 @@ fn rejects_bad_shapes_and_non_finite_entries() {
     a[(2, 1)] = f64::INFINITY;
     assert!(matches!(
         eigen_in_place(a.as_mut(), values.as_mut(), Some(vectors.as_mut())),
-        Err(ModelError::NonFinite { index: 5, .. })
+        Err(LinalgError::NonFinite { index: 5, .. })
     ));
 }
 

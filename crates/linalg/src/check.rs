@@ -3,7 +3,7 @@
 //! Public so that downstream models (and the upper layers) validate their
 //! inputs the same way and report the same errors.
 
-use crate::ModelError;
+use crate::LinalgError;
 use faer::{ColRef, MatRef};
 
 /// Checks that `v` has `len` rows and only finite entries.
@@ -13,9 +13,9 @@ use faer::{ColRef, MatRef};
 /// inline; anything else goes to the general check.
 ///
 /// # Errors
-/// [`ModelError::Dimension`] or [`ModelError::NonFinite`], naming `what`.
+/// [`LinalgError::Dimension`] or [`LinalgError::NonFinite`], naming `what`.
 #[inline]
-pub fn check_col(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(), ModelError> {
+pub fn check_col(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(), LinalgError> {
     if v.nrows() == len && len < 8 {
         if let Some(contiguous) = v.try_as_col_major() {
             let probe: f64 = contiguous.as_slice().iter().map(|x| x * 0.0).sum();
@@ -29,9 +29,13 @@ pub fn check_col(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(
 
 /// [`check_col`] for every other case, and the error reports.
 #[inline(never)]
-fn check_col_general(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Result<(), ModelError> {
+fn check_col_general(
+    what: &'static str,
+    v: ColRef<'_, f64>,
+    len: usize,
+) -> Result<(), LinalgError> {
     if v.nrows() != len {
-        return Err(ModelError::Dimension {
+        return Err(LinalgError::Dimension {
             what,
             expected_rows: len,
             expected_cols: 1,
@@ -65,7 +69,7 @@ fn check_col_general(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Resu
         return Ok(());
     }
     let index = (0..len).find(|&i| !v[i].is_finite()).unwrap_or(0);
-    Err(ModelError::NonFinite {
+    Err(LinalgError::NonFinite {
         what,
         index,
         value: v[index],
@@ -75,19 +79,19 @@ fn check_col_general(what: &'static str, v: ColRef<'_, f64>, len: usize) -> Resu
 /// Checks that `m` is `rows`×`cols` and holds only finite entries.
 ///
 /// # Errors
-/// [`ModelError::Dimension`] or [`ModelError::NonFinite`], naming `what`.
+/// [`LinalgError::Dimension`] or [`LinalgError::NonFinite`], naming `what`.
 pub fn check_mat(
     what: &'static str,
     m: MatRef<'_, f64>,
     rows: usize,
     cols: usize,
-) -> Result<(), ModelError> {
+) -> Result<(), LinalgError> {
     check_shape(what, m.nrows(), m.ncols(), rows, cols)?;
     for j in 0..cols {
         for i in 0..rows {
             let value = m[(i, j)];
             if !value.is_finite() {
-                return Err(ModelError::NonFinite {
+                return Err(LinalgError::NonFinite {
                     what,
                     index: j * rows + i,
                     value,
@@ -101,16 +105,16 @@ pub fn check_mat(
 /// Checks that an output buffer is `rows`×`cols` (its contents are not read).
 ///
 /// # Errors
-/// [`ModelError::Dimension`], naming `what`.
+/// [`LinalgError::Dimension`], naming `what`.
 pub fn check_shape(
     what: &'static str,
     got_rows: usize,
     got_cols: usize,
     rows: usize,
     cols: usize,
-) -> Result<(), ModelError> {
+) -> Result<(), LinalgError> {
     if got_rows != rows || got_cols != cols {
-        return Err(ModelError::Dimension {
+        return Err(LinalgError::Dimension {
             what,
             expected_rows: rows,
             expected_cols: cols,

@@ -5,8 +5,8 @@
 
 use faer::{Col, Mat};
 use proptest::prelude::*;
-use selfmotion_model::ModelError;
-use selfmotion_model::check::check_col;
+use selfmotion_linalg::LinalgError;
+use selfmotion_linalg::check::check_col;
 
 proptest! {
     #[test]
@@ -31,7 +31,7 @@ proptest! {
         strided_bad[(1, k)] = bad;
         for view in [with_bad.as_ref(), strided_bad.row(1).transpose()] {
             match check_col("v", view, n) {
-                Err(ModelError::NonFinite { what: "v", index, value }) => {
+                Err(LinalgError::NonFinite { what: "v", index, value }) => {
                     prop_assert_eq!(index, k);
                     prop_assert!(value.is_nan() == bad.is_nan() && (value.is_nan() || value == bad));
                 }
@@ -46,7 +46,7 @@ fn wrong_length_is_a_dimension_error() {
     let v = Col::<f64>::zeros(3);
     assert!(matches!(
         check_col("v", v.as_ref(), 4),
-        Err(ModelError::Dimension {
+        Err(LinalgError::Dimension {
             what: "v",
             rows: 3,
             expected_rows: 4,

@@ -40,7 +40,7 @@
 //!
 //! ```
 //! use faer::mat;
-//! use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
+//! use selfmotion_linalg::smallest_eigenvalue::SmallestEigenvalue;
 //!
 //! let a = mat![[2.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 2.0]];
 //! let mut solver = SmallestEigenvalue::new(3);
@@ -48,7 +48,7 @@
 //! assert!((lambda - (2.0 - 2f64.sqrt())).abs() < 1e-14);
 //! ```
 
-use crate::ModelError;
+use crate::LinalgError;
 use crate::check::check_shape;
 use crate::symmetric_eigen::{lower_triangle_largest, power_of_two_scale};
 use faer::MatRef;
@@ -95,13 +95,13 @@ impl SmallestEigenvalue {
     /// docs](self)).
     ///
     /// # Errors
-    /// [`ModelError::Dimension`] if `a` is not `dim`×`dim` or `dim = 0`;
-    /// [`ModelError::NonFinite`] for a NaN or infinity in the lower triangle;
-    /// [`ModelError::NoConvergence`] after [`MAX_ITERATIONS`] (not observed).
-    pub fn compute(&mut self, a: MatRef<'_, f64>) -> Result<f64, ModelError> {
+    /// [`LinalgError::Dimension`] if `a` is not `dim`×`dim` or `dim = 0`;
+    /// [`LinalgError::NonFinite`] for a NaN or infinity in the lower triangle;
+    /// [`LinalgError::NoConvergence`] after [`MAX_ITERATIONS`] (not observed).
+    pub fn compute(&mut self, a: MatRef<'_, f64>) -> Result<f64, LinalgError> {
         let k = self.dim();
         if k == 0 {
-            return Err(ModelError::Dimension {
+            return Err(LinalgError::Dimension {
                 what: "symmetric matrix (buffers made for dim = 0)",
                 expected_rows: 1,
                 expected_cols: 1,
@@ -118,7 +118,7 @@ impl SmallestEigenvalue {
     /// Copies the lower triangle of `a` into both triangles of the work
     /// matrix, checking finiteness, rescaled by a power of two if extreme;
     /// returns the factor that restores the eigenvalues.
-    fn load(&mut self, a: MatRef<'_, f64>) -> Result<f64, ModelError> {
+    fn load(&mut self, a: MatRef<'_, f64>) -> Result<f64, LinalgError> {
         let k = self.dim();
         let largest = lower_triangle_largest(k, |i, j| a[(i, j)])?;
         let (scale, unscale) = power_of_two_scale(largest).unwrap_or((1.0, 1.0));
@@ -192,7 +192,7 @@ impl SmallestEigenvalue {
 
     /// The smallest eigenvalue of the tridiagonal (`diagonal`, `off_diagonal`)
     /// by safeguarded Laguerre from Gershgorin's lower bound.
-    fn tridiagonal_minimum(&self) -> Result<f64, ModelError> {
+    fn tridiagonal_minimum(&self) -> Result<f64, LinalgError> {
         let k = self.dim();
         let (d, e) = (&self.diagonal, &self.off_diagonal);
         if k == 1 {
@@ -336,7 +336,7 @@ impl SmallestEigenvalue {
                 candidate
             };
         }
-        Err(ModelError::NoConvergence {
+        Err(LinalgError::NoConvergence {
             what: "smallest eigenvalue (Laguerre)",
             iterations: MAX_ITERATIONS,
         })

@@ -1,13 +1,12 @@
 //! The dense kernels against faer: copies, products and Gram matrices on every stride
-//! pattern, Cholesky solves on column-major and strided views, and their
-//! errors.
+//! pattern, Cholesky factors, solves and inverses on column-major and strided
+//! views, and their errors.
 
 use faer::{Col, Mat, Side};
 use proptest::prelude::*;
-use selfmotion_model::ModelError;
-use selfmotion_model::dense::{
-    cholesky_in_place, cholesky_into, cholesky_solve_in_place, copy, gemv, gram,
-};
+use selfmotion_linalg::LinalgError;
+use selfmotion_linalg::cholesky;
+use selfmotion_linalg::dense::{copy, gemv, gram};
 
 /// A random SPD k×k matrix (k from 1 to 24) and a k×r right-hand side.
 fn spd_and_rhs() -> impl Strategy<Value = (Mat<f64>, Mat<f64>)> {
@@ -33,7 +32,7 @@ proptest! {
         let llt = a.llt(Side::Lower).unwrap();
         let l = llt.L().to_owned();
         let mut x = b.clone();
-        cholesky_solve_in_place(l.as_ref(), x.as_mut()).unwrap();
+        cholesky::solve_in_place(l.as_ref(), x.as_mut()).unwrap();
         let reference = faer::linalg::solvers::Solve::solve(&llt, &b);
         let scale = reference.norm_max().max(1.0);
         prop_assert!((&x - &reference).norm_max() <= 1e-10 * scale,
@@ -45,7 +44,7 @@ proptest! {
         // Strided storage: L and the right-hand side held transposed.
         let l_t = l.transpose().to_owned();
         let mut x_t = b.transpose().to_owned();
-        cholesky_solve_in_place(l_t.transpose(), x_t.as_mut().transpose_mut()).unwrap();
+        cholesky::solve_in_place(l_t.transpose(), x_t.as_mut().transpose_mut()).unwrap();
         prop_assert_eq!(x_t.transpose().to_owned(), x);
     }
 
@@ -56,7 +55,7 @@ proptest! {
     #[test]
     fn cholesky_matches_faer((a, b) in spd_and_rhs()) {
         let mut l = a.clone();
-        cholesky_in_place(l.as_mut()).unwrap();
+        cholesky::factor_in_place(l.as_mut()).unwrap();
         let reference = a.llt(Side::Lower).unwrap().L().to_owned();
         let k = a.nrows();
         for j in 0..k {
@@ -69,12 +68,12 @@ proptest! {
             }
         }
         let mut x = b.clone();
-        cholesky_solve_in_place(l.as_ref(), x.as_mut()).unwrap();
+        cholesky::solve_in_place(l.as_ref(), x.as_mut()).unwrap();
         let residual = (&a * &x - &b).norm_max();
         prop_assert!(residual <= 1e-11 * (1.0 + b.norm_max()) * (1.0 + a.norm_max()) / 0.1);
 
         let mut l_t = a.transpose().to_owned();
-        cholesky_in_place(l_t.as_mut().transpose_mut()).unwrap();
+        cholesky::factor_in_place(l_t.as_mut().transpose_mut()).unwrap();
         prop_assert_eq!(l_t.transpose().to_owned(), l.clone());
 
         // Into a separate matrix: the same bits in the lower triangle, from
@@ -83,9 +82,9 @@ proptest! {
         let a_t = a.transpose().to_owned();
         for (k_in, input) in [a.as_ref(), a_t.transpose()].into_iter().enumerate() {
             let mut out = Mat::from_fn(k, k, |_, _| -7.0);
-            cholesky_into(out.as_mut(), input).unwrap();
+            cholesky::factor_into(out.as_mut(), input).unwrap();
             let mut out_t = Mat::from_fn(k, k, |_, _| -7.0);
-            cholesky_into(out_t.as_mut().transpose_mut(), input).unwrap();
+            cholesky::factor_into(out_t.as_mut().transpose_mut(), input).unwrap();
             for j in 0..k {
                 for i in 0..k {
                     let expected = if i >= j { l[(i, j)] } else { -7.0 };
@@ -107,8 +106,8 @@ proptest! {
             }
         }
         let (mut x, mut y) = (b.clone(), b.clone());
-        cholesky_solve_in_place(l.as_ref(), x.as_mut()).unwrap();
-        cholesky_solve_in_place(junk.as_ref(), y.as_mut()).unwrap();
+        cholesky::solve_in_place(l.as_ref(), x.as_mut()).unwrap();
+        cholesky::solve_in_place(junk.as_ref(), y.as_mut()).unwrap();
         prop_assert_eq!(x, y);
     }
 
@@ -205,8 +204,8 @@ fn errors_name_the_argument() {
     let l = Mat::<f64>::identity(3, 3);
     let mut wide = Mat::<f64>::zeros(2, 1);
     assert!(matches!(
-        cholesky_solve_in_place(l.as_ref(), wide.as_mut()),
-        Err(ModelError::Dimension {
+        cholesky::solve_in_place(l.as_ref(), wide.as_mut()),
+        Err(LinalgError::Dimension {
             what: "right-hand side",
             ..
         })
@@ -214,8 +213,8 @@ fn errors_name_the_argument() {
     let rect = Mat::<f64>::zeros(3, 2);
     let mut b = Mat::<f64>::zeros(3, 1);
     assert!(matches!(
-        cholesky_solve_in_place(rect.as_ref(), b.as_mut()),
-        Err(ModelError::Dimension {
+        cholesky::solve_in_place(rect.as_ref(), b.as_mut()),
+        Err(LinalgError::Dimension {
             what: "Cholesky factor",
             ..
         })
@@ -225,9 +224,9 @@ fn errors_name_the_argument() {
         l[(1, 1)] = bad;
         let mut b = Mat::from_fn(3, 1, |i, _| i as f64);
         let before = b.clone();
-        let err = cholesky_solve_in_place(l.as_ref(), b.as_mut()).unwrap_err();
+        let err = cholesky::solve_in_place(l.as_ref(), b.as_mut()).unwrap_err();
         assert!(
-            matches!(err, ModelError::NotPositiveDefinite { pivot: 1, .. }),
+            matches!(err, LinalgError::NotPositiveDefinite { pivot: 1, .. }),
             "{bad}: {err}"
         );
         assert_eq!(b, before, "rhs unchanged on error");
@@ -235,41 +234,41 @@ fn errors_name_the_argument() {
     let mut indefinite = Mat::<f64>::identity(3, 3);
     indefinite[(2, 2)] = -1.0;
     assert!(matches!(
-        cholesky_in_place(indefinite.as_mut()),
-        Err(ModelError::NotPositiveDefinite { pivot: 2, .. })
+        cholesky::factor_in_place(indefinite.as_mut()),
+        Err(LinalgError::NotPositiveDefinite { pivot: 2, .. })
     ));
     let mut nan = Mat::<f64>::identity(2, 2);
     nan[(1, 0)] = f64::NAN;
     assert!(matches!(
-        cholesky_in_place(nan.as_mut()),
-        Err(ModelError::NotPositiveDefinite { pivot: 1, .. })
+        cholesky::factor_in_place(nan.as_mut()),
+        Err(LinalgError::NotPositiveDefinite { pivot: 1, .. })
     ));
     assert!(matches!(
-        cholesky_in_place(Mat::<f64>::zeros(2, 3).as_mut()),
-        Err(ModelError::Dimension { .. })
+        cholesky::factor_in_place(Mat::<f64>::zeros(2, 3).as_mut()),
+        Err(LinalgError::Dimension { .. })
     ));
     for k in [2, 3, 12] {
         let mut indefinite = Mat::<f64>::identity(k, k);
         indefinite[(1, 1)] = -1.0;
         let mut out = Mat::<f64>::zeros(k, k);
         assert!(matches!(
-            cholesky_into(out.as_mut(), indefinite.as_ref()),
-            Err(ModelError::NotPositiveDefinite { pivot: 1, .. })
+            cholesky::factor_into(out.as_mut(), indefinite.as_ref()),
+            Err(LinalgError::NotPositiveDefinite { pivot: 1, .. })
         ));
         assert!(matches!(
-            cholesky_into(Mat::<f64>::zeros(k + 1, k).as_mut(), indefinite.as_ref()),
-            Err(ModelError::Dimension {
+            cholesky::factor_into(Mat::<f64>::zeros(k + 1, k).as_mut(), indefinite.as_ref()),
+            Err(LinalgError::Dimension {
                 what: "Cholesky factor",
                 ..
             })
         ));
     }
     assert!(matches!(
-        cholesky_into(
+        cholesky::factor_into(
             Mat::<f64>::zeros(2, 2).as_mut(),
             Mat::<f64>::zeros(2, 3).as_ref()
         ),
-        Err(ModelError::Dimension {
+        Err(LinalgError::Dimension {
             what: "Cholesky input",
             ..
         })
@@ -284,7 +283,7 @@ fn errors_name_the_argument() {
             Col::<f64>::zeros(2).as_ref(),
             1.0
         ),
-        Err(ModelError::Dimension { what: "gemv x", .. })
+        Err(LinalgError::Dimension { what: "gemv x", .. })
     ));
     let mut short = Col::<f64>::zeros(3);
     assert!(matches!(
@@ -295,7 +294,7 @@ fn errors_name_the_argument() {
             Col::<f64>::zeros(3).as_ref(),
             1.0
         ),
-        Err(ModelError::Dimension {
+        Err(LinalgError::Dimension {
             what: "gemv out",
             ..
         })
@@ -303,7 +302,7 @@ fn errors_name_the_argument() {
     let mut square = Mat::<f64>::zeros(2, 2);
     assert!(matches!(
         gram(square.as_mut(), 1.0, a.as_ref()),
-        Err(ModelError::Dimension {
+        Err(LinalgError::Dimension {
             what: "gram out",
             ..
         })
@@ -311,7 +310,7 @@ fn errors_name_the_argument() {
     let mut dst = Mat::<f64>::zeros(2, 3);
     assert!(matches!(
         copy(dst.as_mut(), Mat::<f64>::zeros(3, 2).as_ref()),
-        Err(ModelError::Dimension {
+        Err(LinalgError::Dimension {
             what: "copy destination",
             ..
         })
@@ -326,14 +325,57 @@ fn kernels_do_not_allocate() {
     let mut dst = Mat::<f64>::zeros(9, 9);
     let (mut out, x) = (Col::<f64>::zeros(9), Col::<f64>::from_fn(9, |i| i as f64));
     let info = allocation_counter::measure(|| {
-        cholesky_solve_in_place(l.as_ref(), b.as_mut()).unwrap();
+        cholesky::solve_in_place(l.as_ref(), b.as_mut()).unwrap();
         copy(dst.as_mut(), a.as_ref()).unwrap();
-        cholesky_in_place(dst.as_mut()).unwrap();
-        cholesky_into(dst.as_mut(), a.as_ref()).unwrap();
+        cholesky::factor_in_place(dst.as_mut()).unwrap();
+        cholesky::factor_into(dst.as_mut(), a.as_ref()).unwrap();
         copy(dst.as_mut().transpose_mut(), a.as_ref()).unwrap();
         gemv(out.as_mut(), 0.5, a.as_ref(), x.as_ref(), 2.0).unwrap();
         gram(dst.as_mut(), 0.5, b.as_ref()).unwrap_err();
         gram(dst.as_mut().submatrix_mut(0, 0, 4, 4), 0.5, b.as_ref()).unwrap();
+        cholesky::invert_in_place(dst.as_mut(), b.as_mut().submatrix_mut(0, 0, 4, 4)).unwrap_err();
     });
     assert_eq!(info.count_total, 0);
+}
+
+proptest! {
+    /// The inverse against faer's LLT inverse, on random SPD matrices of size
+    /// 1..8, and the admissible set's square `B⁻² = B⁻ᵀB⁻¹` of it.
+    #[test]
+    fn inverse_matches_faer(d in 1usize..8, entries in prop::collection::vec(-1.0..1.0f64, 64)) {
+        use faer::linalg::solvers::Solve;
+        let g = Mat::from_fn(d, d, |i, j| entries[i * 8 + j]);
+        let a = &g * g.transpose() + Mat::<f64>::identity(d, d) * faer::Scale(0.1);
+        let expected = a.llt(Side::Lower).unwrap().solve(Mat::<f64>::identity(d, d));
+        let mut inv = a.clone();
+        let mut scratch = Mat::zeros(d, d);
+        cholesky::invert_in_place(inv.as_mut(), scratch.as_mut()).unwrap();
+        prop_assert!((&inv - &expected).norm_max() <= 1e-10 * expected.norm_max());
+        gram(scratch.as_mut(), 1.0, inv.as_ref()).unwrap();
+        prop_assert!((&scratch - &expected * &expected).norm_max() <= 1e-9 * (&expected * &expected).norm_max());
+    }
+}
+
+#[test]
+fn indefinite_and_nan_are_not_inverted() {
+    let mut scratch = Mat::zeros(2, 2);
+    let original = Mat::from_fn(2, 2, |i, j| [[1.0, 2.0], [2.0, 1.0]][i][j]);
+    let mut a = original.clone();
+    assert!(matches!(
+        cholesky::invert_in_place(a.as_mut(), scratch.as_mut()),
+        Err(LinalgError::NotPositiveDefinite { pivot: 1, .. })
+    ));
+    assert_eq!(a, original);
+    let mut nan = Mat::from_fn(2, 2, |i, j| if i == j { f64::NAN } else { 0.0 });
+    assert!(matches!(
+        cholesky::invert_in_place(nan.as_mut(), scratch.as_mut()),
+        Err(LinalgError::NotPositiveDefinite { pivot: 0, .. })
+    ));
+    assert!(matches!(
+        cholesky::invert_in_place(a.as_mut(), Mat::<f64>::zeros(3, 3).as_mut()),
+        Err(LinalgError::Dimension {
+            what: "Cholesky factor",
+            ..
+        })
+    ));
 }

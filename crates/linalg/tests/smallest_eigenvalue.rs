@@ -4,8 +4,8 @@
 
 use faer::{Mat, Side};
 use proptest::prelude::*;
-use selfmotion_model::ModelError;
-use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
+use selfmotion_linalg::LinalgError;
+use selfmotion_linalg::smallest_eigenvalue::SmallestEigenvalue;
 
 /// A random symmetric k×k matrix, k from 1 to 12, possibly indefinite.
 fn symmetric() -> impl Strategy<Value = Mat<f64>> {
@@ -182,17 +182,17 @@ fn errors() {
     let mut solver = SmallestEigenvalue::new(3);
     assert!(matches!(
         solver.compute(Mat::<f64>::zeros(3, 2).as_ref()),
-        Err(ModelError::Dimension { .. })
+        Err(LinalgError::Dimension { .. })
     ));
     let mut a = Mat::<f64>::identity(3, 3);
     a[(2, 0)] = f64::NAN;
     assert!(matches!(
         solver.compute(a.as_ref()),
-        Err(ModelError::NonFinite { index: 2, .. })
+        Err(LinalgError::NonFinite { index: 2, .. })
     ));
     assert!(matches!(
         SmallestEigenvalue::new(0).compute(Mat::<f64>::zeros(0, 0).as_ref()),
-        Err(ModelError::Dimension { .. })
+        Err(LinalgError::Dimension { .. })
     ));
     assert_eq!(solver.compute(Mat::<f64>::zeros(3, 3).as_ref()), Ok(0.0));
 }

@@ -34,9 +34,9 @@
 //! **Sweep bound.** Convergence of the cyclic method is ultimately quadratic.
 //! For k ≤ 8, over 400 000 random matrices, distinct spectra took at most 7
 //! sweeps and exactly repeated eigenvalues at most 10. [`MAX_SWEEPS`] bounds
-//! the work; exceeding it is reported as [`ModelError::NoConvergence`].
+//! the work; exceeding it is reported as [`LinalgError::NoConvergence`].
 
-use crate::ModelError;
+use crate::LinalgError;
 use crate::check::check_shape;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self, ComputeEigenvectors};
@@ -63,15 +63,15 @@ const SAFE_EXPONENT: i32 = 500;
 /// above on the view itself; the arithmetic is the same either way.
 ///
 /// # Errors
-/// [`ModelError::Dimension`] if `a` is not square or `values`/`vectors` do not
-/// match it; [`ModelError::NonFinite`] for a NaN or infinity in the lower
-/// triangle of `a`; [`ModelError::NoConvergence`] after [`MAX_SWEEPS`] sweeps
+/// [`LinalgError::Dimension`] if `a` is not square or `values`/`vectors` do not
+/// match it; [`LinalgError::NonFinite`] for a NaN or infinity in the lower
+/// triangle of `a`; [`LinalgError::NoConvergence`] after [`MAX_SWEEPS`] sweeps
 /// (not observed for finite input). On error the outputs are unspecified.
 pub fn eigen_in_place(
     mut a: MatMut<'_, f64>,
     mut values: ColMut<'_, f64>,
     mut vectors: Option<MatMut<'_, f64>>,
-) -> Result<usize, ModelError> {
+) -> Result<usize, LinalgError> {
     let k = a.nrows();
     check_shape("symmetric matrix", k, a.ncols(), k, k)?;
     check_shape("eigenvalues", values.nrows(), 1, k, 1)?;
@@ -133,7 +133,7 @@ impl<const K: usize> Square for [[f64; K]; K] {
 fn diagonalize_fixed<const K: usize>(
     mut a: MatMut<'_, f64>,
     vectors: Option<&mut MatMut<'_, f64>>,
-) -> Result<(usize, f64), ModelError> {
+) -> Result<(usize, f64), LinalgError> {
     let mut fixed = [[0.0; K]; K];
     for j in 0..K {
         for i in j..K {
@@ -164,7 +164,7 @@ fn diagonalize_fixed<const K: usize>(
 fn diagonalize<S: Square, V: Square>(
     a: &mut S,
     mut vectors: Option<&mut V>,
-) -> Result<(usize, f64), ModelError> {
+) -> Result<(usize, f64), LinalgError> {
     let k = a.dim();
     let unscale = symmetrize_and_scale(a)?;
     if let Some(v) = vectors.as_deref_mut() {
@@ -199,7 +199,7 @@ fn diagonalize<S: Square, V: Square>(
         }
         sweeps += 1;
         if sweeps == MAX_SWEEPS {
-            return Err(ModelError::NoConvergence {
+            return Err(LinalgError::NoConvergence {
                 what: "symmetric eigenvalues (Jacobi)",
                 iterations: sweeps,
             });
@@ -211,7 +211,7 @@ fn diagonalize<S: Square, V: Square>(
 /// Copies the lower triangle of `a` onto its upper one, checking finiteness,
 /// and rescales `a` by an exact power of two if its entries are extreme;
 /// returns the factor that restores the original eigenvalues.
-fn symmetrize_and_scale<S: Square>(a: &mut S) -> Result<f64, ModelError> {
+fn symmetrize_and_scale<S: Square>(a: &mut S) -> Result<f64, LinalgError> {
     let k = a.dim();
     let largest = lower_triangle_largest(k, |i, j| a.at(i, j))?;
     for j in 0..k {
@@ -234,18 +234,18 @@ fn symmetrize_and_scale<S: Square>(a: &mut S) -> Result<f64, ModelError> {
 /// `at(i, j)`.
 ///
 /// # Errors
-/// [`ModelError::NonFinite`] for the first NaN or infinity (column-major
+/// [`LinalgError::NonFinite`] for the first NaN or infinity (column-major
 /// index).
 pub(crate) fn lower_triangle_largest(
     k: usize,
     at: impl Fn(usize, usize) -> f64,
-) -> Result<f64, ModelError> {
+) -> Result<f64, LinalgError> {
     let mut largest = 0.0_f64;
     for j in 0..k {
         for i in j..k {
             let value = at(i, j);
             if !value.is_finite() {
-                return Err(ModelError::NonFinite {
+                return Err(LinalgError::NonFinite {
                     what: "symmetric matrix",
                     index: j * k + i,
                     value,
@@ -395,8 +395,8 @@ impl SymmetricEigen {
     /// as the columns of [`SymmetricEigen::vectors`] (if asked for).
     ///
     /// # Errors
-    /// A wrong size or a non-finite entry; [`ModelError::NoConvergence`].
-    pub fn compute(&mut self, a: MatRef<'_, f64>) -> Result<(), ModelError> {
+    /// A wrong size or a non-finite entry; [`LinalgError::NoConvergence`].
+    pub fn compute(&mut self, a: MatRef<'_, f64>) -> Result<(), LinalgError> {
         let dim = self.values.nrows();
         check_shape("symmetric matrix", a.nrows(), a.ncols(), dim, dim)?;
         match &mut self.faer_scratch {
@@ -418,7 +418,7 @@ impl SymmetricEigen {
                     MemStack::new(buf),
                     Default::default(),
                 )
-                .map_err(|_| ModelError::NoConvergence {
+                .map_err(|_| LinalgError::NoConvergence {
                     what: "symmetric eigenvalues (faer EVD)",
                     iterations: 0,
                 })?;
