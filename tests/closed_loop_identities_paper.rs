@@ -47,7 +47,10 @@ impl Run {
         let o = &self.options;
         format!(
             "alpha {}, k_s {}, dtheta0 {:?}, {:?}",
-            o.gains.alpha, o.gains.k_s, o.dtheta0, o.initial_estimate
+            o.gains.alpha(),
+            o.gains.k_s(),
+            o.dtheta0,
+            o.initial_estimate
         )
     }
 }
@@ -58,8 +61,13 @@ fn options(alpha: f64, k_s: f64, dtheta0: [f64; 3], estimate: f64) -> PaperOptio
         initial_estimate: InitialEstimate::Fraction(estimate),
         ..PaperOptions::default()
     };
-    options.gains.alpha = alpha;
-    options.gains = options.gains.with_k_s(k_s).expect("k_s >= 0");
+    options.gains = options
+        .gains
+        .to_builder()
+        .alpha(alpha)
+        .k_s(k_s)
+        .build()
+        .expect("alpha > 0, k_s >= 0");
     options
 }
 
@@ -100,7 +108,7 @@ fn filter_identity_a3_holds() {
 #[test]
 fn y_decays_as_eq_44_45() {
     for run in runs() {
-        let sigma2 = run.options.gains.sigma2;
+        let sigma2 = run.options.gains.sigma2();
         common::assert_y_decay(&run.label(), &run.recording, 2, sigma2);
     }
 }
@@ -108,7 +116,7 @@ fn y_decays_as_eq_44_45() {
 #[test]
 fn p_norm_decays_as_eq_55_d5() {
     for run in runs() {
-        let p0 = common::assert_p_decay(&run.label(), &run.recording, run.options.gains.k_n);
+        let p0 = common::assert_p_decay(&run.label(), &run.recording, run.options.gains.k_n());
         if run.options.dtheta0 != [0.0; 3] {
             assert!(p0 > 1e-2, "{}: p(t0) = {p0} should be nonzero", run.label());
         }
@@ -149,8 +157,8 @@ fn half_estimate_runs_with_and_without_the_sub_task_and_identities_hold() {
         let label = run.label();
         let r = &run.recording;
         common::assert_filter_identity(&label, r, 3);
-        common::assert_y_decay(&label, r, 2, run.options.gains.sigma2);
-        common::assert_p_decay(&label, r, run.options.gains.k_n);
+        common::assert_y_decay(&label, r, 2, run.options.gains.sigma2());
+        common::assert_p_decay(&label, r, run.options.gains.k_n());
         common::assert_lyapunov_balance(&label, r);
     }
 }

@@ -44,17 +44,11 @@ fn scenario(alpha: f64, k_s: f64) -> PlanarScenario {
             friction: 0.1,
         })
         .collect();
-    let paper = Gains::paper();
-    let gains = Gains::new(
-        alpha,
-        paper.sigma1,
-        paper.sigma2,
-        paper.k_n,
-        paper.k_y,
-        k_s,
-        paper.delta,
-    )
-    .expect("valid gains");
+    let gains = Gains::builder()
+        .alpha(alpha)
+        .k_s(k_s)
+        .build()
+        .expect("valid gains");
     let sine = |coordinate, amplitude, frequency, phase| SineTerm {
         coordinate,
         amplitude,
@@ -91,7 +85,8 @@ impl Run {
     fn label(&self) -> String {
         format!(
             "5-link vertical, alpha {}, k_s {}",
-            self.gains.alpha, self.gains.k_s
+            self.gains.alpha(),
+            self.gains.k_s()
         )
     }
 }
@@ -138,14 +133,14 @@ fn filter_identity_a3_holds() {
 #[test]
 fn y_decays_as_eq_44_45() {
     for run in runs() {
-        common::assert_y_decay(&run.label(), &run.recording, 2, run.gains.sigma2);
+        common::assert_y_decay(&run.label(), &run.recording, 2, run.gains.sigma2());
     }
 }
 
 #[test]
 fn p_norm_decays_as_eq_55_d5() {
     for run in runs() {
-        let p0 = common::assert_p_decay(&run.label(), &run.recording, run.gains.k_n);
+        let p0 = common::assert_p_decay(&run.label(), &run.recording, run.gains.k_n());
         assert!(p0 > 1e-2, "{}: p(t0) = {p0} should be nonzero", run.label());
     }
 }

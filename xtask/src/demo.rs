@@ -226,10 +226,10 @@ pub fn residual_series(run: &DemoRun) -> ([Vec<f64>; 3], f64) {
     let mut covered = 0.0;
     let mut start: Option<usize> = None;
     for k in 0..t.len() {
-        let decay = (-g.sigma2 * (t[k] - t[0])).exp();
+        let decay = (-g.sigma2() * (t[k] - t[0])).exp();
         let d: Vec<f64> = y[k].iter().zip(&y[0]).map(|(a, b)| a - b * decay).collect();
         y_res.push(norm(&d));
-        p_res.push(p[k] - p[0] * (-g.k_n * (t[k] - t[0])).exp());
+        p_res.push(p[k] - p[0] * (-g.k_n() * (t[k] - t[0])).exp());
         // (C3) holds with equality where ∫c dt did not change: the projection
         // never acted, between samples included.
         let a = *start.get_or_insert(k);

@@ -251,7 +251,12 @@ pub fn write(
     let _ = writeln!(
         md,
         "- Gains: α = {}, σ1 = {}, σ2 = {}, k_n = {}, k_y = {}, k_s = 2 and 0 (the paper's), δ = {}.",
-        g.alpha, g.sigma1, g.sigma2, g.k_n, g.k_y, g.delta
+        g.alpha(),
+        g.sigma1(),
+        g.sigma2(),
+        g.k_n(),
+        g.k_y(),
+        g.delta()
     );
     let _ = writeln!(
         md,

@@ -155,15 +155,6 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         set: AdmissibleSet,
         choice: EstimatorChoice,
     ) -> Result<Self, ControlError> {
-        let gains = Gains::new(
-            gains.alpha,
-            gains.sigma1,
-            gains.sigma2,
-            gains.k_n,
-            gains.k_y,
-            gains.k_s,
-            gains.delta,
-        )?;
         let (n, p, m) = (model.dof(), model.num_parameters(), task.task_dim());
         check_shape("task map joints", task.dof(), 1, n, 1)?;
         check_shape("sub-task joints", sub_task.dof(), 1, n, 1)?;
@@ -172,7 +163,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             n,
             p,
             EstimatorSettings {
-                alpha: gains.alpha,
+                alpha: gains.alpha(),
                 update: choice.update,
             },
             set,
@@ -354,7 +345,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         self.redundancy.update_projection(
             b.jacobian.as_ref(),
             b.jacobian_rate.as_ref(),
-            g.delta,
+            g.delta(),
         )?;
         d.sigma_min = self.redundancy.sigma_min();
 
@@ -377,14 +368,14 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             d.e.as_mut(),
             d.de.as_mut(),
         )?;
-        filtered_error(d.e.as_ref(), d.de.as_ref(), g.sigma1, d.r.as_mut())?;
-        auxiliary_error(d.r.as_ref(), jac, d.z.as_ref(), g.alpha, d.y.as_mut())?;
+        filtered_error(d.e.as_ref(), d.de.as_ref(), g.sigma1(), d.r.as_mut())?;
+        auxiliary_error(d.r.as_ref(), jac, d.z.as_ref(), g.alpha(), d.y.as_mut())?;
         auxiliary_input(
             jac,
             jac_rate,
             d.z.as_ref(),
-            g.alpha,
-            g.sigma2,
+            g.alpha(),
+            g.sigma2(),
             b.u_aux.as_mut(),
         )?;
         task_input(
@@ -430,7 +421,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             est.filtered_regressor(),
             phi_rate,
             b.mhat_rate_z.as_ref(),
-            g.alpha,
+            g.alpha(),
             b.u2.as_mut(),
         )?;
 
@@ -438,7 +429,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         self.sub_task
             .evaluate(&mut self.sub_task_ws, theta, &mut self.sub_task_eval)?;
         self.signals
-            .compute(g.k_y, g.k_s, &self.sub_task_eval, dtheta)?;
+            .compute(g.k_y(), g.k_s(), &self.sub_task_eval, dtheta)?;
         d.beta = self.sub_task_eval.beta;
         d.y_a = self.signals.y_a();
         let sig = &self.signals;
@@ -451,7 +442,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             d.de_n.as_ref(),
             projector,
             d.z.as_ref(),
-            g.alpha,
+            g.alpha(),
             d.p.as_mut(),
         )?;
         null_space_input(
@@ -461,8 +452,8 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             d.p.as_ref(),
             d.z.as_ref(),
             b.g_minus_dtheta.as_ref(),
-            g.k_n,
-            g.alpha,
+            g.k_n(),
+            g.alpha(),
             b.work.as_mut(),
             d.phi_n.as_mut(),
         )?;

@@ -95,7 +95,7 @@
 //! // e = x_d − x (17); the projection rests inside the set.
 //! assert!((d.e[0] - (x_d[0] - d.x[0])).abs() < 1e-15);
 //! assert_eq!(d.projection_weight, 0.0);
-//! assert!(d.mhat_min_eig > 0.0 && d.sigma_min >= Gains::paper().delta);
+//! assert!(d.mhat_min_eig > 0.0 && d.sigma_min >= Gains::paper().delta());
 //! // dstate holds φ̂̇, Γ⁻¹̇, Ṗ and τ̇_f for an integrator.
 //! assert!(dstate.iter().all(|v| v.is_finite()));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -113,7 +113,7 @@ mod user_defined;
 
 pub use controller::{Controller, Diagnostics, EstimatorChoice, Reference};
 pub use error::ControlError;
-pub use gains::Gains;
+pub use gains::{Gains, GainsBuilder};
 pub use joint_limits::{JointLimits, JointLimitsWorkspace};
 pub use manipulability::{Manipulability, ManipulabilityWorkspace};
 pub use sub_task::{SubTask, SubTaskEval, SubTaskSignals, check_sub_task_gains};

@@ -66,7 +66,7 @@ fn only_the_filtered_torque_rate_changes_by_alpha_times_the_difference() {
     for i in 0..state.len() {
         if filtered.contains(&i) {
             let k = i - filtered.start;
-            let expected = own[i] + gains.alpha * (applied[k] - tau[k]);
+            let expected = own[i] + gains.alpha() * (applied[k] - tau[k]);
             assert!((held[i] - expected).abs() <= 1e-12 * expected.abs().max(1.0));
         } else {
             assert_eq!(held[i], own[i], "entry {i}");

@@ -9,7 +9,9 @@ use controller_support::{
     OwnedReference, admissible_set, col, paper_controller, paper_limits, paper_phi,
 };
 use faer::{Col, Mat};
-use selfmotion_control::{ControlError, Controller, EstimatorChoice, Gains, JointLimits};
+use selfmotion_control::{
+    ControlError, Controller, EstimatorChoice, Gains, GainsBuilder, JointLimits,
+};
 use selfmotion_estimation::EstimationError;
 use selfmotion_kinematics::{KinematicsError, PlanarTask, PlanarTaskMap};
 use selfmotion_model::{ModelError, PaperArm};
@@ -35,55 +37,38 @@ fn reference() -> OwnedReference {
 
 #[test]
 fn each_invalid_gain_is_named() {
-    let p = Gains::paper();
-    let with = |k: usize, v: f64| {
-        let mut g = [p.alpha, p.sigma1, p.sigma2, p.k_n, p.k_y, p.k_s, p.delta];
-        g[k] = v;
-        g
-    };
-    let names = ["alpha", "sigma1", "sigma2", "k_n", "k_y", "k_s", "delta"];
-    for (k, name) in names.iter().enumerate() {
-        let bad: &[f64] = if *name == "k_s" {
+    type Setter = fn(GainsBuilder, f64) -> GainsBuilder;
+    let setters: [(&str, Setter); 7] = [
+        ("alpha", GainsBuilder::alpha),
+        ("sigma1", GainsBuilder::sigma1),
+        ("sigma2", GainsBuilder::sigma2),
+        ("k_n", GainsBuilder::k_n),
+        ("k_y", GainsBuilder::k_y),
+        ("k_s", GainsBuilder::k_s),
+        ("delta", GainsBuilder::delta),
+    ];
+    for (name, set) in setters {
+        let bad: &[f64] = if name == "k_s" {
             &[-1e-12, -1.0, f64::NAN, f64::INFINITY]
         } else {
             &[0.0, -1.0, f64::NAN, f64::INFINITY]
         };
         for &v in bad {
-            let g = with(k, v);
-            let err = Gains::new(g[0], g[1], g[2], g[3], g[4], g[5], g[6]).unwrap_err();
+            let err = set(Gains::builder(), v).build().unwrap_err();
             assert!(
-                matches!(err, ControlError::InvalidGain { name: n, .. } if n == *name),
+                matches!(err, ControlError::InvalidGain { name: n, .. } if n == name),
                 "{name} = {v}: {err:?}"
             );
-            // A struct literal bypasses Gains::new; the controller validates again.
-            let literal = Gains {
-                alpha: g[0],
-                sigma1: g[1],
-                sigma2: g[2],
-                k_n: g[3],
-                k_y: g[4],
-                k_s: g[5],
-                delta: g[6],
-            };
-            let task = PlanarTaskMap::new(&PaperArm::LINK_LENGTHS, PlanarTask::Position).unwrap();
-            let err = Controller::new(
-                PaperArm,
-                task,
-                paper_limits(),
-                literal,
-                admissible_set(PaperArm.inertia_certificate()),
-                EstimatorChoice::default(),
-            )
-            .err()
-            .unwrap();
-            assert!(
-                matches!(err, ControlError::InvalidGain { name: n, .. } if n == *name),
-                "controller, {name} = {v}: {err:?}"
-            );
         }
+        // A valid value is kept as given, and the controller takes it as is
+        // (a `Gains` cannot be built without `build`: its fields are private).
+        let gains = set(Gains::builder(), 0.25).build().unwrap();
+        assert_eq!(paper_controller(gains).gains(), gains, "{name}");
     }
     // k_s = 0 is valid (the paper's second run).
-    assert!(p.with_k_s(0.0).is_ok());
+    assert!(Gains::paper().with_k_s(0.0).is_ok());
+    assert_eq!(Gains::builder().build().unwrap(), Gains::paper());
+    assert_eq!(Gains::default(), Gains::paper());
 }
 
 #[test]
@@ -104,7 +89,7 @@ fn singular_jacobian_is_an_error_not_nan() {
         match err {
             ControlError::Kinematics(KinematicsError::Singular { sigma_min, delta }) => {
                 assert!(
-                    sigma_min < delta && delta == Gains::paper().delta,
+                    sigma_min < delta && delta == Gains::paper().delta(),
                     "{theta:?}"
                 );
             }

@@ -75,7 +75,16 @@ fn input(lo: Vec<f64>, hi: Vec<f64>, m: usize, p: usize) -> impl Strategy<Value 
 impl Input {
     fn gains(&self) -> Gains {
         let (alpha, s1, s2, k_n, k_s) = self.gains;
-        Gains::new(alpha, s1, s2, k_n, 1.0, k_s, 1e-3).unwrap()
+        Gains::builder()
+            .alpha(alpha)
+            .sigma1(s1)
+            .sigma2(s2)
+            .k_n(k_n)
+            .k_y(1.0)
+            .k_s(k_s)
+            .delta(1e-3)
+            .build()
+            .unwrap()
     }
 }
 
@@ -98,7 +107,7 @@ fn check_linear_error_dynamics<D: Dynamics, T: TaskMap, S: SubTask>(
     let filter = MatRef::from_column_major_slice(&input.filter, n, p);
     let y_f = filtered_regressor(
         ctl.model(),
-        g.alpha,
+        g.alpha(),
         theta.as_ref(),
         dtheta.as_ref(),
         filter,

@@ -55,7 +55,16 @@ fn gains() -> impl Strategy<Value = Gains> {
         0.0..3.0f64,
     )
         .prop_map(|(alpha, s1, s2, k_n, k_y, k_s)| {
-            Gains::new(alpha, s1, s2, k_n, k_y, k_s, 1e-3).unwrap()
+            Gains::builder()
+                .alpha(alpha)
+                .sigma1(s1)
+                .sigma2(s2)
+                .k_n(k_n)
+                .k_y(k_y)
+                .k_s(k_s)
+                .delta(1e-3)
+                .build()
+                .unwrap()
         })
 }
 
@@ -209,7 +218,7 @@ fn check_step<D: Dynamics, T: TaskMap, S: SubTask>(
         0.0,
         "dstate phi",
     );
-    let tau_f_rate = (&dense.tau - &tau_f) * input.gains.alpha;
+    let tau_f_rate = (&dense.tau - &tau_f) * input.gains.alpha();
     assert_col_close(
         &col(&dstate[layout.filtered_torque()]),
         &tau_f_rate,
@@ -227,7 +236,7 @@ fn check_sub_task_off<D: Dynamics, T: TaskMap, S: SubTask>(
     input: &Input,
 ) -> Result<(), TestCaseError> {
     let (n, p) = (ctl.dof(), ctl.num_parameters());
-    prop_assert_eq!(ctl.gains().k_s, 0.0);
+    prop_assert_eq!(ctl.gains().k_s(), 0.0);
     let theta = col(&input.theta);
     let dtheta = col(&input.dtheta);
     let reference = OwnedReference::new(&input.x_d, &input.dx_d, &input.ddx_d);
@@ -254,7 +263,7 @@ fn check_sub_task_off<D: Dynamics, T: TaskMap, S: SubTask>(
     let (d, red, g) = (ctl.diagnostics(), ctl.redundancy(), ctl.gains());
     let proj = red.null_space_projector();
     let de_n = -(proj * &dtheta);
-    let phi_n = proj * (&d.p * g.k_n + &d.z) + red.j_phi() * (&dtheta + &d.z * (1.0 / g.alpha));
+    let phi_n = proj * (&d.p * g.k_n() + &d.z) + red.j_phi() * (&dtheta + &d.z * (1.0 / g.alpha()));
     assert_col_close(&d.de_n, &de_n, TOL, "de_N with k_s = 0");
     assert_col_close(&d.phi_n, &phi_n, TOL, "phi_N with k_s = 0");
     Ok(())

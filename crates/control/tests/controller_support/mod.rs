@@ -249,7 +249,7 @@ pub fn dense_step<D: Dynamics, T: TaskMap, S: SubTask>(
     tau_f: ColRef<'_, f64>,
 ) -> DenseStep {
     let (n, m, p) = (model.dof(), map.task_dim(), model.num_parameters());
-    let alpha = gains.alpha;
+    let alpha = gains.alpha();
     // Kinematics (4)–(16).
     let mut tws = map.workspace();
     let mut x = Col::zeros(m);
@@ -285,9 +285,9 @@ pub fn dense_step<D: Dynamics, T: TaskMap, S: SubTask>(
     // Task space (17), (37), (41), (43), (27).
     let e = reference.position.to_owned() - &x;
     let de = reference.velocity.to_owned() - &J * dtheta;
-    let r = &de + &e * gains.sigma1;
+    let r = &de + &e * gains.sigma1();
     let y = &r - (&J * &z) * (1.0 / alpha);
-    let u_aux = (&J * &z) * (1.0 - gains.sigma2 / alpha) - (&Jdot * &z) * (1.0 / alpha);
+    let u_aux = (&J * &z) * (1.0 - gains.sigma2() / alpha) - (&Jdot * &z) * (1.0 / alpha);
     let u1 = reference.acceleration.to_owned() + &de * gains.k_v() + &e * gains.k_p()
         - &Jdot * dtheta
         + &u_aux;
@@ -311,14 +311,14 @@ pub fn dense_step<D: Dynamics, T: TaskMap, S: SubTask>(
     sub_task.evaluate(&mut sws, theta, &mut eval).unwrap();
     let mut signals = SubTaskSignals::new(n);
     signals
-        .compute(gains.k_y, gains.k_s, &eval, dtheta)
+        .compute(gains.k_y(), gains.k_s(), &eval, dtheta)
         .unwrap();
     let g = signals.g().to_owned();
     let g_rate = signals.g_rate().to_owned();
     let g_minus_dtheta = &g - dtheta;
     let de_n = &projector * &g_minus_dtheta;
     let p_err = &de_n - (&projector * &z) * (1.0 / alpha);
-    let phi_n = &projector * (&g_rate + &p_err * gains.k_n + &z)
+    let phi_n = &projector * (&g_rate + &p_err * gains.k_n() + &z)
         - &j_phi * (&g_minus_dtheta - &z * (1.0 / alpha));
 
     // Torque (26).
