@@ -40,14 +40,24 @@
 //! - [`Controller`]: the assembled step with its [`Diagnostics`];
 //! - [`ControlError`]: every way the layer can refuse its input.
 //!
+//! ## Re-exports
+//! The estimation types that the controller's API takes or returns are
+//! re-exported here on purpose, so that building and reading a controller
+//! needs this crate only: [`AdmissibleSet`] (taken by [`Controller::new`]),
+//! [`Update`] (in [`EstimatorChoice`]), [`StateLayout`] ([`Controller::layout`]),
+//! [`Estimator`] ([`Controller::estimator`]) and [`EstimationError`] (in
+//! [`ControlError::Estimation`]). They are the items of
+//! `selfmotion-estimation`, not copies.
+//!
 //! ## Example
 //! The paper's controller (section 7): its arm with ERRATA E1, the tip
 //! position (m = 2), joint-limit avoidance, one step from `φ̂(t0) = ½φ`:
 //!
 //! ```
 //! use faer::{Col, Mat};
-//! use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits, Reference};
-//! use selfmotion_estimation::AdmissibleSet;
+//! use selfmotion_control::{
+//!     AdmissibleSet, Controller, EstimatorChoice, Gains, JointLimits, Reference,
+//! };
 //! use selfmotion_kinematics::{PlanarTask, PlanarTaskMap};
 //! use selfmotion_model::PaperArm;
 //!
@@ -118,3 +128,6 @@ pub use joint_limits::{JointLimits, JointLimitsWorkspace};
 pub use manipulability::{Manipulability, ManipulabilityWorkspace};
 pub use sub_task::{SubTask, SubTaskEval, SubTaskSignals, check_sub_task_gains};
 pub use user_defined::{Objective, UserSubTask};
+
+// Deliberate re-exports: the estimation types of the controller's API (crate docs).
+pub use selfmotion_estimation::{AdmissibleSet, EstimationError, Estimator, StateLayout, Update};
