@@ -1,80 +1,31 @@
 //! The assembled estimator: filters (31)–(32), prediction error (33), update
 //! (46)–(47) with the projection of Remark 4, on one flat state slice.
+//!
+//! Split by concept: the state's layout ([`StateLayout`], `layout.rs`), the
+//! settings (`settings.rs`), the evaluation and the derivative (here), the
+//! estimator's share of the control law's `u2`, `(d/dt M̂) z`
+//! (`inertia_rate.rs`), read access to the last evaluation
+//! (`last_evaluation.rs`) and the identity diagnostics (`identities.rs`).
+
+mod identities;
+mod inertia_rate;
+mod last_evaluation;
+mod layout;
+mod settings;
+
+pub use layout::StateLayout;
+pub use settings::EstimatorSettings;
 
 use crate::EstimationError;
 use crate::filtered_regressor::{filter_state_rate, filtered_regressor, initial_filter_state};
 use crate::filtered_torque::filtered_torque_rate;
-use crate::least_squares::{
-    Gain, Update, information_is_frozen, information_rate, regressor_times_error,
-};
+use crate::least_squares::{Gain, information_is_frozen, information_rate, regressor_times_error};
 use crate::prediction_error::PredictionError;
 use crate::projection::{AdmissibleSet, positive};
-use core::ops::Range;
 use faer::{Col, ColRef, Mat, MatMut, MatRef};
+use inertia_rate::EvaluationPoint;
 use selfmotion_model::Dynamics;
 use selfmotion_model::check::{check_col, check_mat, check_shape};
-
-/// Positions of the estimator's state in its flat slice, for `n` joints and
-/// `p` parameters: `[φ̂ (p), R = Γ⁻¹ (p×p, column-major), P (n×p,
-/// column-major), τ_f (n)]`, `p + p² + np + n` numbers in all.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct StateLayout {
-    n: usize,
-    p: usize,
-}
-
-impl StateLayout {
-    /// The layout for `n` joints and `p` parameters.
-    pub fn new(n: usize, p: usize) -> Self {
-        Self { n, p }
-    }
-
-    /// `φ̂`, the parameter estimate (p, the model's parameter units).
-    pub fn parameters(&self) -> Range<usize> {
-        0..self.p
-    }
-
-    /// `R = Γ⁻¹`, the information matrix of eq. (47) (p×p, column-major, symmetric).
-    pub fn information(&self) -> Range<usize> {
-        let start = self.parameters().end;
-        start..start + self.p * self.p
-    }
-
-    /// `P`, the filtered-regressor state of eq. (31) per ERRATA E2 (n×p, column-major).
-    pub fn filter(&self) -> Range<usize> {
-        let start = self.information().end;
-        start..start + self.n * self.p
-    }
-
-    /// `τ_f`, the filtered torque of eq. (32) (n, N·m).
-    pub fn filtered_torque(&self) -> Range<usize> {
-        let start = self.filter().end;
-        start..start + self.n
-    }
-
-    /// Length of the whole state slice, `p + p² + np + n`.
-    pub fn dim(&self) -> usize {
-        self.filtered_torque().end
-    }
-}
-
-/// Settings of an [`Estimator`]; `Default` gives the paper's run (`α = 1`, least squares).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EstimatorSettings {
-    /// Filter gain `α > 0` of eqs. (31)–(32), 1/s. Usual value: 1 (the paper's run).
-    pub alpha: f64,
-    /// The update law: least squares (46)–(47) or the constant-gain gradient law.
-    pub update: Update,
-}
-
-impl Default for EstimatorSettings {
-    fn default() -> Self {
-        Self {
-            alpha: 1.0,
-            update: Update::LeastSquares,
-        }
-    }
-}
 
 /// The parameter estimator of eqs. (31)–(34), (46)–(47) with the projection of
 /// Remark 4, as a continuous-time system on a flat state (layout in [`StateLayout`]).
@@ -108,15 +59,11 @@ pub struct Estimator {
     r_dot: Vec<f64>,
     h: f64,
     projection_weight: f64,
+    /// `θ`, `θ̇` and `φ̂` of the last evaluation, for [`Estimator::inertia_rate_z`].
+    point: EvaluationPoint,
+    /// Scratch for `M(θ; φ̂̇)` and `Ṁ(θ, θ̇; φ̂)` (n×n).
+    inertia_scratch: Mat<f64>,
     evaluated: bool,
-}
-
-/// The four parts of a state slice.
-struct StateParts<'a> {
-    phi: ColRef<'a, f64>,
-    information: MatRef<'a, f64>,
-    filter: MatRef<'a, f64>,
-    tau_f: ColRef<'a, f64>,
 }
 
 impl Estimator {
@@ -164,6 +111,8 @@ impl Estimator {
             r_dot: vec![0.0; p * p],
             h: f64::NAN,
             projection_weight: 0.0,
+            point: EvaluationPoint::new(n, p),
+            inertia_scratch: Mat::zeros(n, n),
             evaluated: false,
         })
     }
@@ -236,7 +185,7 @@ impl Estimator {
     ) -> Result<(), EstimationError> {
         self.evaluated = false;
         self.check_model(model)?;
-        let s = self.split(state)?;
+        let s = self.layout.split(state)?;
         model.inertia_regressor(ws, theta, dtheta, self.y_m.as_mut())?;
         model.nonlinear_regressor(ws, theta, dtheta, self.y_n.as_mut())?;
         model.inertia_rate_regressor(ws, theta, dtheta, dtheta, self.y_mdot.as_mut())?;
@@ -282,6 +231,7 @@ impl Estimator {
             // R does not move: the next evaluation will likely see it again.
             self.gain.keep_for_reuse(s.information);
         }
+        self.point.keep(theta, dtheta, s.phi);
         self.evaluated = true;
         Ok(())
     }
@@ -338,50 +288,6 @@ impl Estimator {
         Ok(())
     }
 
-    /// Lyapunov function (C1): `V₁ = ½ φ̃ᵀ R φ̃` with `φ̃ = φ − φ̂` (24), `R = Γ⁻¹`
-    /// from `state`, and the true parameters `φ` (p); a diagnostic for (C3).
-    ///
-    /// # Errors
-    /// Wrong sizes or non-finite entries.
-    pub fn v1(&self, state: &[f64], phi_true: ColRef<'_, f64>) -> Result<f64, EstimationError> {
-        let s = self.split(state)?;
-        check_col("phi_true", phi_true, self.layout.p)?;
-        let p = self.layout.p;
-        let mut sum = 0.0;
-        for j in 0..p {
-            let ej = phi_true[j] - s.phi[j];
-            for i in 0..p {
-                sum += (phi_true[i] - s.phi[i]) * s.information[(i, j)] * ej;
-            }
-        }
-        Ok(0.5 * sum)
-    }
-
-    /// Filter identity residual (A3): `‖τ_f − Y_f φ‖₂` (N·m) with `τ_f` from
-    /// `state`, `Y_f` of the last [`Estimator::evaluate`] (at this `state`) and
-    /// the true parameters `φ` (p); zero along exact solutions.
-    ///
-    /// # Errors
-    /// [`EstimationError::NotEvaluated`]; wrong sizes or non-finite entries.
-    pub fn filter_residual(
-        &self,
-        state: &[f64],
-        phi_true: ColRef<'_, f64>,
-    ) -> Result<f64, EstimationError> {
-        self.require_evaluated()?;
-        let s = self.split(state)?;
-        check_col("phi_true", phi_true, self.layout.p)?;
-        let mut sum = 0.0;
-        for i in 0..self.layout.n {
-            let mut predicted = 0.0;
-            for j in 0..self.layout.p {
-                predicted += self.y_f[(i, j)] * phi_true[j];
-            }
-            sum += (s.tau_f[i] - predicted).powi(2);
-        }
-        Ok(sum.sqrt())
-    }
-
     /// The state layout (offsets of `φ̂`, `R`, `P`, `τ_f`).
     pub fn layout(&self) -> StateLayout {
         self.layout
@@ -407,85 +313,6 @@ impl Estimator {
         self.layout.p
     }
 
-    /// `Y_M(θ, θ̇)` (n×p) of the last evaluation: `M(θ;φ) θ̇ = Y_M φ`.
-    pub fn inertia_regressor(&self) -> MatRef<'_, f64> {
-        self.y_m.as_ref()
-    }
-
-    /// `Y_N(θ, θ̇)` (n×p) of the last evaluation: `N̂ = Y_N φ̂` for the control law (26).
-    pub fn nonlinear_regressor(&self) -> MatRef<'_, f64> {
-        self.y_n.as_ref()
-    }
-
-    /// `Y_Ṁ(θ, θ̇, θ̇)` (n×p) of the last evaluation: `Ṁ(θ,θ̇;φ) θ̇ = Y_Ṁ φ`.
-    pub fn inertia_rate_regressor(&self) -> MatRef<'_, f64> {
-        self.y_mdot.as_ref()
-    }
-
-    /// Filtered regressor `Y_f` (n×p) of the last evaluation, eq. (31) per ERRATA E2.
-    pub fn filtered_regressor(&self) -> MatRef<'_, f64> {
-        self.y_f.as_ref()
-    }
-
-    /// Filter state rate `Ṗ` (n×p, per second) of the last evaluation (ERRATA E2).
-    pub fn filter_state_rate(&self) -> MatRef<'_, f64> {
-        MatRef::from_column_major_slice(&self.p_dot, self.layout.n, self.layout.p)
-    }
-
-    /// `M̂ = M(θ; φ̂)` (n×n) of the last evaluation.
-    pub fn estimated_inertia(&self) -> MatRef<'_, f64> {
-        self.m_hat.as_ref()
-    }
-
-    /// Lower Cholesky factor `L` of `M̂ = L Lᵀ` (n×n; entries above the diagonal unspecified).
-    pub fn inertia_factor(&self) -> MatRef<'_, f64> {
-        self.prediction.factor().lower()
-    }
-
-    /// Prediction error `z = M̂⁻¹(τ_f − Y_f φ̂)` (n, rad/s²) of eq. (33).
-    pub fn prediction_error(&self) -> ColRef<'_, f64> {
-        self.prediction.z()
-    }
-
-    /// Weighted regressor `W = M̂⁻¹ Y_f` (n×p): eq. (46) is `φ̂̇ = Γ Wᵀ z`.
-    pub fn weighted_regressor(&self) -> MatRef<'_, f64> {
-        self.prediction.w()
-    }
-
-    /// Raw update `d = Γ Wᵀ z` (p) of eq. (46), before the projection.
-    pub fn raw_update(&self) -> ColRef<'_, f64> {
-        self.raw_update.as_ref()
-    }
-
-    /// Parameter rate `φ̂̇` (p): eq. (46) after the projection.
-    pub fn parameter_rate(&self) -> ColRef<'_, f64> {
-        self.phi_dot.as_ref()
-    }
-
-    /// Information rate `Ṙ = d/dt Γ⁻¹` (p×p, symmetric): eq. (47) scaled by the projection.
-    pub fn information_rate(&self) -> MatRef<'_, f64> {
-        MatRef::from_column_major_slice(&self.r_dot, self.layout.p, self.layout.p)
-    }
-
-    /// Constraint value `h(φ̂) = (Σ_k tr B_k(φ̂)⁻¹)⁻¹ − μ` of the last evaluation
-    /// ([`crate::projection`]).
-    pub fn constraint(&self) -> f64 {
-        self.h
-    }
-
-    /// Boundary-layer weight `c ∈ [0, 1]` of the last evaluation: `0` where the
-    /// projection is inactive (`h ≥ ε`), else the factor removing the outward
-    /// part of the update and scaling `Ṙ = (1 − c) WᵀW`.
-    pub fn projection_weight(&self) -> f64 {
-        self.projection_weight
-    }
-
-    /// Whether the projection acted in the last evaluation (`c > 0`: `φ̂` in
-    /// the boundary layer; (C3) then holds only as an inequality).
-    pub fn projection_active(&self) -> bool {
-        self.projection_weight > 0.0
-    }
-
     /// Checks that `model` has the estimator's `n` and `p`; returns them.
     fn check_model<D: Dynamics>(&self, model: &D) -> Result<(usize, usize), EstimationError> {
         let (n, p) = (self.layout.n, self.layout.p);
@@ -498,22 +325,6 @@ impl Estimator {
             });
         }
         Ok((n, p))
-    }
-
-    /// Checks a state slice's length and finiteness and views its four parts.
-    fn split<'a>(&self, state: &'a [f64]) -> Result<StateParts<'a>, EstimationError> {
-        let layout = self.layout;
-        check_col("estimator state", ColRef::from_slice(state), layout.dim())?;
-        Ok(StateParts {
-            phi: ColRef::from_slice(&state[layout.parameters()]),
-            information: MatRef::from_column_major_slice(
-                &state[layout.information()],
-                layout.p,
-                layout.p,
-            ),
-            filter: MatRef::from_column_major_slice(&state[layout.filter()], layout.n, layout.p),
-            tau_f: ColRef::from_slice(&state[layout.filtered_torque()]),
-        })
     }
 
     /// Fails with [`EstimationError::NotEvaluated`] unless the last evaluation succeeded.
