@@ -1,18 +1,31 @@
 //! The assembled controller: one continuous-time step of eq. (26) with the
 //! estimator of eqs. (31)–(48) and the null-space law (49)–(60).
+//!
+//! Split by concept: the controller, its construction and the step's boundary
+//! (here); the step's stages in order, each checking the signals it produced
+//! (`stages.rs`); the scratch of one step (`step_buffers.rs`); the signals a
+//! step keeps (`diagnostics.rs`).
+//!
+//! **All or nothing.** A step computes into scratch (the pending diagnostics
+//! and the pending torque) and commits both, by swapping them with the kept
+//! ones, only once every stage and the state derivative have succeeded; so
+//! after a failed step [`Controller::torque`] and [`Controller::diagnostics`]
+//! are bit for bit those of the last successful step, and `dstate` is not
+//! written.
 
-use crate::null_space::{null_space_auxiliary_error, null_space_error, null_space_input};
-use crate::task_space::{
-    auxiliary_error, auxiliary_input, estimation_input, filtered_error, task_input, tracking_errors,
-};
+mod diagnostics;
+mod stages;
+mod step_buffers;
+
+pub use diagnostics::Diagnostics;
+
 use crate::{ControlError, Gains, SubTask, SubTaskEval, SubTaskSignals};
-use faer::{Col, ColRef, Mat, MatRef};
+use faer::{Col, ColRef, MatRef};
 use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings, StateLayout, Update};
 use selfmotion_kinematics::{Redundancy, TaskMap};
 use selfmotion_model::Dynamics;
 use selfmotion_model::check::{check_col, check_shape};
-use selfmotion_model::dense::gemv;
-use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
+use step_buffers::StepBuffers;
 
 /// The desired task-space trajectory at one instant: `x_d`, `ẋ_d`, `ẍ_d`
 /// (m entries each; m, m/s, m/s²), assumed bounded (section 4).
@@ -26,87 +39,12 @@ pub struct Reference<'a> {
     pub acceleration: ColRef<'a, f64>,
 }
 
-/// Every signal of one controller step, for logging and for the closed-loop
-/// identities (ERRATA.md): the simulator and the reproduction read these, so
-/// nobody recomputes them.
-#[derive(Debug, Clone)]
-pub struct Diagnostics {
-    /// Task-space position `x(θ)` (m).
-    pub x: Col<f64>,
-    /// Tracking error `e = x_d − x`, eq. (17) (m).
-    pub e: Col<f64>,
-    /// Its rate `ė = ẋ_d − Jθ̇` (m/s).
-    pub de: Col<f64>,
-    /// Filtered tracking error `r = ė + σ1 e`, eq. (37) (m/s).
-    pub r: Col<f64>,
-    /// Auxiliary error `y = r − (1/α) J z`, eq. (41); `y(t) = y(t0) e^{−σ2 t}` (45).
-    pub y: Col<f64>,
-    /// Prediction error `z = M̂⁻¹(τ_f − Y_f φ̂)`, eq. (33) (n, rad/s²).
-    pub z: Col<f64>,
-    /// Null-space velocity error `ė_N`, eq. (49) (n, rad/s).
-    pub de_n: Col<f64>,
-    /// Null-space auxiliary error `p`, eq. (52); `‖p(t)‖ = ‖p(t0)‖ e^{−k_n t}` (55).
-    pub p: Col<f64>,
-    /// Null-space input `φ_N`, eq. (54) with ERRATA E4's sign (n, rad/s²).
-    pub phi_n: Col<f64>,
-    /// Sub-task function `β(θ)`.
-    pub beta: f64,
-    /// `y_a = exp(−k_y β)`, eq. (56).
-    pub y_a: f64,
-    /// Smallest singular value of `J` (Remark 2).
-    pub sigma_min: f64,
-    /// Smallest eigenvalue of `M̂ = M(θ; φ̂)` at the current θ.
-    pub mhat_min_eig: f64,
-    /// Constraint value `h(φ̂)` of the admissible set (≥ 0 inside).
-    pub constraint: f64,
-    /// Weight `c ∈ [0, 1]` with which the projection acted (0: inactive).
-    pub projection_weight: f64,
-}
-
-impl Diagnostics {
-    fn new(n: usize, m: usize) -> Self {
-        Self {
-            x: Col::zeros(m),
-            e: Col::zeros(m),
-            de: Col::zeros(m),
-            r: Col::zeros(m),
-            y: Col::zeros(m),
-            z: Col::zeros(n),
-            de_n: Col::zeros(n),
-            p: Col::zeros(n),
-            phi_n: Col::zeros(n),
-            beta: 0.0,
-            y_a: 1.0,
-            sigma_min: 0.0,
-            mhat_min_eig: 0.0,
-            constraint: 0.0,
-            projection_weight: 0.0,
-        }
-    }
-}
-
 /// Settings of the estimator inside a [`Controller`]: the update law; `α` is
 /// taken from the [`Gains`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct EstimatorChoice {
     /// Least squares (46)–(48), the paper's law, or the constant-gain gradient law.
     pub update: Update,
-}
-
-/// Buffers of one step, allocated once.
-struct StepBuffers {
-    jacobian: Mat<f64>,
-    jacobian_rate: Mat<f64>,
-    u_aux: Col<f64>,
-    u1: Col<f64>,
-    u2: Col<f64>,
-    g_minus_dtheta: Col<f64>,
-    work: Col<f64>,
-    acceleration: Col<f64>,
-    mhat_rate_z: Col<f64>,
-    inertia_scratch: Mat<f64>,
-    tau: Col<f64>,
-    eigen: SmallestEigenvalue,
 }
 
 /// The adaptive controller of Tatlicioglu et al. (2009) for any model `D`,
@@ -132,7 +70,12 @@ pub struct Controller<D: Dynamics, T: TaskMap, S: SubTask> {
     sub_task_eval: SubTaskEval,
     signals: SubTaskSignals,
     buffers: StepBuffers,
+    /// The diagnostics being computed by the current step.
+    pending: Diagnostics,
+    /// The diagnostics of the last successful step.
     diagnostics: Diagnostics,
+    /// The torque of the last successful step (n, N·m).
+    torque: Col<f64>,
     /// Per-joint torque limits (N·m), if the drives saturate.
     torque_limits: Option<Vec<f64>>,
 }
@@ -168,20 +111,6 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             },
             set,
         )?;
-        let buffers = StepBuffers {
-            jacobian: Mat::zeros(m, n),
-            jacobian_rate: Mat::zeros(m, n),
-            u_aux: Col::zeros(m),
-            u1: Col::zeros(m),
-            u2: Col::zeros(n),
-            g_minus_dtheta: Col::zeros(n),
-            work: Col::zeros(n),
-            acceleration: Col::zeros(n),
-            mhat_rate_z: Col::zeros(n),
-            inertia_scratch: Mat::zeros(n, n),
-            tau: Col::zeros(n),
-            eigen: SmallestEigenvalue::new(n),
-        };
         Ok(Self {
             model_ws: model.workspace(),
             task_ws: task.workspace(),
@@ -194,8 +123,10 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             redundancy,
             sub_task_eval: SubTaskEval::new(n),
             signals: SubTaskSignals::new(n),
-            buffers,
+            buffers: StepBuffers::new(n, m),
+            pending: Diagnostics::new(n, m),
             diagnostics: Diagnostics::new(n, m),
+            torque: Col::zeros(n),
             torque_limits: None,
         })
     }
@@ -235,12 +166,16 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         &self.task
     }
 
-    /// The estimator, with the intermediate values of the last step (`Y_f`, `M̂`, `φ̂̇`, …).
+    /// The estimator, with the intermediate values of the last step evaluated
+    /// (`Y_f`, `M̂`, `φ̂̇`, …): its working state, which a failed step may have
+    /// overwritten (the step's results are [`Controller::torque`] and
+    /// [`Controller::diagnostics`]).
     pub fn estimator(&self) -> &Estimator {
         &self.estimator
     }
 
-    /// The kinematic quantities of the last step (`J⁺`, `I − J⁺J`, `J_φ`, …).
+    /// The kinematic quantities of the last step evaluated (`J⁺`, `I − J⁺J`,
+    /// `J_φ`, …): working state, as [`Controller::estimator`].
     pub fn redundancy(&self) -> &Redundancy {
         &self.redundancy
     }
@@ -281,10 +216,19 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
     /// the sub-task `β`, `y_a`, `g`, `ġ` (56)–(60); `ė_N` (49), `p` (52),
     /// `φ_N` (54, ERRATA E4); `τ` (26); the filtered torque's rate (32).
     ///
+    /// All or nothing: on error `dstate` is not written, and
+    /// [`Controller::torque`] and [`Controller::diagnostics`] keep, bit for
+    /// bit, the values of the last successful step.
+    ///
     /// # Errors
-    /// Bad sizes or non-finite inputs; `σ_min(J) < δ`
-    /// ([`selfmotion_kinematics::KinematicsError::Singular`]); `M̂` not
-    /// positive definite; a non-finite torque. On error `dstate` is not written.
+    /// [`ControlError::Argument`] for bad sizes or non-finite inputs; an error
+    /// of the task map or `σ_min(J) < δ`
+    /// ([`selfmotion_kinematics::KinematicsError::Singular`]); an estimator
+    /// error (`M̂` not positive definite, a state that is not finite);
+    /// [`ControlError::NonFiniteSignal`] naming the first signal that
+    /// overflowed inside the step (`x`, `z`, `phi_hat_rate`, `mhat_rate_z`,
+    /// `e`, `de`, `r`, `y`, `u1`, `u2`, the sub-task's `beta`, `y_a`,
+    /// `y_a_rate`, `J_s`, `g`, `g_rate`, then `de_n`, `p`, `phi_n`, `torque`).
     pub fn step(
         &mut self,
         theta: ColRef<'_, f64>,
@@ -314,10 +258,12 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         dstate: &mut [f64],
         applied: ColRef<'_, f64>,
     ) -> Result<(), ControlError> {
-        check_col("applied torque", applied, self.dof())?;
         self.step_inner(theta, dtheta, reference, state, dstate, Some(applied))
     }
 
+    /// The step: checks every input once (the boundary: nothing downstream
+    /// checks them again), runs the stages in order, writes `dstate` and only
+    /// then commits the pending torque and diagnostics.
     fn step_inner(
         &mut self,
         theta: ColRef<'_, f64>,
@@ -333,167 +279,24 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         check_col("x_d", reference.position, m)?;
         check_col("dx_d", reference.velocity, m)?;
         check_col("ddx_d", reference.acceleration, m)?;
-        let g = self.gains;
-        let b = &mut self.buffers;
-        let d = &mut self.diagnostics;
-
-        self.task.position(&mut self.task_ws, theta, d.x.as_mut())?;
-        self.task
-            .jacobian(&mut self.task_ws, theta, b.jacobian.as_mut())?;
-        self.task
-            .jacobian_rate(&mut self.task_ws, theta, dtheta, b.jacobian_rate.as_mut())?;
-        self.redundancy.update_projection(
-            b.jacobian.as_ref(),
-            b.jacobian_rate.as_ref(),
-            g.delta(),
-        )?;
-        d.sigma_min = self.redundancy.sigma_min();
-
-        self.estimator
-            .evaluate(&self.model, &mut self.model_ws, theta, dtheta, state)?;
-        let est = &self.estimator;
-        d.z.copy_from(est.prediction_error());
-        d.constraint = est.constraint();
-        d.projection_weight = est.projection_weight();
-        let phi_hat = ColRef::from_slice(&state[est.layout().parameters()]);
-
-        // Task space, section 4.
-        let (jac, jac_rate) = (b.jacobian.as_ref(), b.jacobian_rate.as_ref());
-        tracking_errors(
-            reference.position,
-            reference.velocity,
-            d.x.as_ref(),
-            jac,
-            dtheta,
-            d.e.as_mut(),
-            d.de.as_mut(),
-        )?;
-        filtered_error(d.e.as_ref(), d.de.as_ref(), g.sigma1(), d.r.as_mut())?;
-        auxiliary_error(d.r.as_ref(), jac, d.z.as_ref(), g.alpha(), d.y.as_mut())?;
-        auxiliary_input(
-            jac,
-            jac_rate,
-            d.z.as_ref(),
-            g.alpha(),
-            g.sigma2(),
-            b.u_aux.as_mut(),
-        )?;
-        task_input(
-            reference.acceleration,
-            d.e.as_ref(),
-            d.de.as_ref(),
-            jac_rate,
-            dtheta,
-            b.u_aux.as_ref(),
-            g.k_v(),
-            g.k_p(),
-            b.u1.as_mut(),
-        )?;
-        let phi_rate = est.parameter_rate();
-        self.model.inertia(
-            &mut self.model_ws,
-            theta,
-            phi_rate,
-            b.inertia_scratch.as_mut(),
-        )?;
-        gemv(
-            b.mhat_rate_z.as_mut(),
-            0.0,
-            b.inertia_scratch.as_ref(),
-            d.z.as_ref(),
-            1.0,
-        )?;
-        self.model.inertia_rate(
-            &mut self.model_ws,
-            theta,
-            dtheta,
-            phi_hat,
-            b.inertia_scratch.as_mut(),
-        )?;
-        gemv(
-            b.mhat_rate_z.as_mut(),
-            1.0,
-            b.inertia_scratch.as_ref(),
-            d.z.as_ref(),
-            1.0,
-        )?;
-        estimation_input(
-            est.filtered_regressor(),
-            phi_rate,
-            b.mhat_rate_z.as_ref(),
-            g.alpha(),
-            b.u2.as_mut(),
-        )?;
-
-        // Sub-task and null space, sections 5–6.
-        self.sub_task
-            .evaluate(&mut self.sub_task_ws, theta, &mut self.sub_task_eval)?;
-        self.signals
-            .compute(g.k_y(), g.k_s(), &self.sub_task_eval, dtheta)?;
-        d.beta = self.sub_task_eval.beta;
-        d.y_a = self.signals.y_a();
-        let sig = &self.signals;
-        for i in 0..n {
-            b.g_minus_dtheta[i] = sig.g()[i] - dtheta[i];
+        if let Some(applied) = applied {
+            check_col("applied torque", applied, n)?;
         }
-        let projector = self.redundancy.null_space_projector();
-        null_space_error(projector, b.g_minus_dtheta.as_ref(), d.de_n.as_mut())?;
-        null_space_auxiliary_error(
-            d.de_n.as_ref(),
-            projector,
-            d.z.as_ref(),
-            g.alpha(),
-            d.p.as_mut(),
-        )?;
-        null_space_input(
-            projector,
-            self.redundancy.j_phi(),
-            sig.g_rate(),
-            d.p.as_ref(),
-            d.z.as_ref(),
-            b.g_minus_dtheta.as_ref(),
-            g.k_n(),
-            g.alpha(),
-            b.work.as_mut(),
-            d.phi_n.as_mut(),
-        )?;
+        let dim = self.layout().dim();
+        check_shape("controller state", state.len(), 1, dim, 1)?;
+        check_shape("controller state derivative", dstate.len(), 1, dim, 1)?;
 
-        // Torque, eq. (26): τ = M̂ (J⁺u1 + φ_N) + Y_N φ̂ + u2.
-        b.acceleration.copy_from(&d.phi_n);
-        gemv(
-            b.acceleration.as_mut(),
-            1.0,
-            self.redundancy.pseudo_inverse(),
-            b.u1.as_ref(),
-            1.0,
-        )?;
-        b.tau.copy_from(&b.u2);
-        gemv(
-            b.tau.as_mut(),
-            1.0,
-            est.estimated_inertia(),
-            b.acceleration.as_ref(),
-            1.0,
-        )?;
-        gemv(b.tau.as_mut(), 1.0, est.nonlinear_regressor(), phi_hat, 1.0)?;
-        if let Some(i) = (0..n).find(|&i| !b.tau[i].is_finite()) {
-            return Err(ControlError::NonFiniteSignal {
-                what: "torque",
-                value: b.tau[i],
-            });
-        }
+        self.kinematics_stage(theta, dtheta)?;
+        // The estimator checks the state's finiteness, once.
+        self.estimation_stage(theta, dtheta, state)?;
+        self.task_space_stage(dtheta, reference)?;
+        self.null_space_stage(theta, dtheta)?;
+        self.torque_stage(state)?;
 
-        if let Some(limits) = &self.torque_limits {
-            for i in 0..n {
-                b.tau[i] = b.tau[i].clamp(-limits[i], limits[i]);
-            }
-        }
-
-        // Smallest eigenvalue of M̂ (diagnostic), without the rest of the spectrum.
-        d.mhat_min_eig = b.eigen.compute(est.estimated_inertia())?;
-
-        let filtered = applied.unwrap_or(b.tau.as_ref());
+        let filtered = applied.unwrap_or(self.buffers.tau.as_ref());
         self.estimator.write_derivative(filtered, state, dstate)?;
+        core::mem::swap(&mut self.diagnostics, &mut self.pending);
+        core::mem::swap(&mut self.torque, &mut self.buffers.tau);
         Ok(())
     }
 
@@ -535,7 +338,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
     /// eq. (26), clamped to the torque limits if there are any
     /// ([`Controller::with_torque_limits`]).
     pub fn torque(&self) -> ColRef<'_, f64> {
-        self.buffers.tau.as_ref()
+        self.torque.as_ref()
     }
 
     /// The diagnostics of the last successful [`Controller::step`].

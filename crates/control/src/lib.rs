@@ -113,6 +113,7 @@
 
 mod controller;
 mod error;
+mod finite_signal;
 mod gains;
 mod joint_limits;
 mod manipulability;

@@ -26,6 +26,7 @@
 //! the signals above. Both are allocation-free after construction.
 
 use crate::ControlError;
+use crate::finite_signal::{finite, finite_scalar};
 use faer::{Col, ColRef, Mat};
 use selfmotion_model::ModelError;
 use selfmotion_model::check::{check_col, check_mat};
@@ -175,7 +176,8 @@ impl SubTaskSignals {
     /// # Errors
     /// [`ControlError::InvalidGain`] for bad gains; [`ModelError`] sizes or
     /// non-finite entries of `eval` or `dtheta`; [`ControlError::NonFiniteSignal`]
-    /// if `y_a` overflows (β very negative).
+    /// if a signal overflows (for example `y_a`, β very negative). On error
+    /// the signals are unspecified.
     pub fn compute(
         &mut self,
         k_y: f64,
@@ -197,14 +199,32 @@ impl SubTaskSignals {
         check_col("sub-task gradient", eval.gradient.as_ref(), n)?;
         check_mat("sub-task hessian", eval.hessian.as_ref(), n, n)?;
         check_col("dtheta", dtheta, n)?;
+        self.update(k_y, k_s, eval, dtheta)
+    }
 
+    /// [`SubTaskSignals::compute`] for the controller, whose gains are valid
+    /// by construction and whose `θ̇` was checked once at the step's
+    /// boundary: computes the signals and checks that each is finite (the
+    /// sub-task's output enters only through them, and a non-finite β, ∇β or
+    /// ∇²β shows in them).
+    ///
+    /// # Errors
+    /// [`ModelError::Dimension`] for buffers not sized for `n` joints;
+    /// [`ControlError::NonFiniteSignal`] naming the first non-finite signal
+    /// (`beta`, `y_a`, `y_a_rate`, `J_s`, `g`, `g_rate`).
+    pub(crate) fn update(
+        &mut self,
+        k_y: f64,
+        k_s: f64,
+        eval: &SubTaskEval,
+        dtheta: ColRef<'_, f64>,
+    ) -> Result<(), ControlError> {
+        let n = self.dof();
+        // A sub-task's evaluation may have resized the buffers it was given.
+        eval.check_dof(n)?;
+        finite_scalar("beta", eval.beta)?;
         let y_a = (-k_y * eval.beta).exp();
-        if !y_a.is_finite() {
-            return Err(ControlError::NonFiniteSignal {
-                what: "y_a",
-                value: y_a,
-            });
-        }
+        finite_scalar("y_a", y_a)?;
         let grad = eval.gradient.as_ref();
         let grad_dot_rate: f64 = (0..n).map(|i| grad[i] * dtheta[i]).sum();
         self.y_a = y_a;
@@ -212,6 +232,8 @@ impl SubTaskSignals {
         for i in 0..n {
             self.j_s[i] = -k_y * y_a * grad[i];
         }
+        finite_scalar("y_a_rate", self.y_a_rate)?;
+        finite("J_s", self.j_s.as_ref())?;
         if k_s == 0.0 {
             self.g.as_mut().fill(0.0);
             self.g_rate.as_mut().fill(0.0);
@@ -224,12 +246,8 @@ impl SubTaskSignals {
             let hess_rate: f64 = (0..n).map(|j| hess[(i, j)] * dtheta[j]).sum();
             self.g_rate[i] = scale * (hess_rate - 2.0 * k_y * grad_dot_rate * grad[i]);
         }
-        for (what, v) in [("g", self.g.as_ref()), ("g_rate", self.g_rate.as_ref())] {
-            if let Some(i) = (0..n).find(|&i| !v[i].is_finite()) {
-                return Err(ControlError::NonFiniteSignal { what, value: v[i] });
-            }
-        }
-        Ok(())
+        finite("g", self.g.as_ref())?;
+        finite("g_rate", self.g_rate.as_ref())
     }
 
     /// `y_a = exp(−k_y β)`, eq. (56), dimensionless.

@@ -333,20 +333,21 @@ proptest! {
         let c = |a: &Mat<f64>| a.col(0).to_owned();
         let (z, rate, mz, dg, pe, gmd) = (c(&z), c(&rate), c(&mz), c(&dg), c(&pe), c(&gmd));
 
+        let gains = Gains::builder().alpha(alpha).sigma2(sigma2).k_n(k_n).build().unwrap();
         let mut u_aux = Col::zeros(m);
-        auxiliary_input(J.as_ref(), Jdot.as_ref(), z.as_ref(), alpha, sigma2, u_aux.as_mut()).unwrap();
+        auxiliary_input(J.as_ref(), Jdot.as_ref(), z.as_ref(), &gains, u_aux.as_mut()).unwrap();
         let want = &J * &z * (1.0 - sigma2 / alpha) - &Jdot * &z * (1.0 / alpha);
         assert_col_close(&u_aux, &want, TOL, "u_aux (43)");
 
         let mut u2 = Col::zeros(n);
-        estimation_input(y_f.as_ref(), rate.as_ref(), mz.as_ref(), alpha, u2.as_mut()).unwrap();
+        estimation_input(y_f.as_ref(), rate.as_ref(), mz.as_ref(), &gains, u2.as_mut()).unwrap();
         let want = (&y_f * &rate + &mz) * (1.0 / alpha);
         assert_col_close(&u2, &want, TOL, "u2 (35)");
 
         let (mut work, mut phi_n) = (Col::zeros(n), Col::zeros(n));
         null_space_input(
             proj.as_ref(), j_phi.as_ref(), dg.as_ref(), pe.as_ref(), z.as_ref(),
-            gmd.as_ref(), k_n, alpha, work.as_mut(), phi_n.as_mut(),
+            gmd.as_ref(), &gains, work.as_mut(), phi_n.as_mut(),
         ).unwrap();
         let want = &proj * (&dg + &pe * k_n + &z) - &j_phi * (&gmd - &z * (1.0 / alpha));
         assert_col_close(&phi_n, &want, TOL, "phi_N (54, E4)");
