@@ -40,14 +40,24 @@
 //! - [`Controller`]: the assembled step with its [`Diagnostics`];
 //! - [`ControlError`]: every way the layer can refuse its input.
 //!
+//! ## Re-exports
+//! The estimation types that the controller's API takes or returns are
+//! re-exported here on purpose, so that building and reading a controller
+//! needs this crate only: [`AdmissibleSet`] (taken by [`Controller::new`]),
+//! [`Update`] (in [`EstimatorChoice`]), [`StateLayout`] ([`Controller::layout`]),
+//! [`Estimator`] ([`Controller::estimator`]) and [`EstimationError`] (in
+//! [`ControlError::Estimation`]). They are the items of
+//! `selfmotion-estimation`, not copies.
+//!
 //! ## Example
 //! The paper's controller (section 7): its arm with ERRATA E1, the tip
 //! position (m = 2), joint-limit avoidance, one step from `φ̂(t0) = ½φ`:
 //!
 //! ```
 //! use faer::{Col, Mat};
-//! use selfmotion_control::{Controller, EstimatorChoice, Gains, JointLimits, Reference};
-//! use selfmotion_estimation::AdmissibleSet;
+//! use selfmotion_control::{
+//!     AdmissibleSet, Controller, EstimatorChoice, Gains, JointLimits, Reference,
+//! };
 //! use selfmotion_kinematics::{PlanarTask, PlanarTaskMap};
 //! use selfmotion_model::PaperArm;
 //!
@@ -95,7 +105,7 @@
 //! // e = x_d − x (17); the projection rests inside the set.
 //! assert!((d.e[0] - (x_d[0] - d.x[0])).abs() < 1e-15);
 //! assert_eq!(d.projection_weight, 0.0);
-//! assert!(d.mhat_min_eig > 0.0 && d.sigma_min >= Gains::paper().delta);
+//! assert!(d.mhat_min_eig > 0.0 && d.sigma_min >= Gains::paper().delta());
 //! // dstate holds φ̂̇, Γ⁻¹̇, Ṗ and τ̇_f for an integrator.
 //! assert!(dstate.iter().all(|v| v.is_finite()));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -103,6 +113,7 @@
 
 mod controller;
 mod error;
+mod finite_signal;
 mod gains;
 mod joint_limits;
 mod manipulability;
@@ -113,8 +124,11 @@ mod user_defined;
 
 pub use controller::{Controller, Diagnostics, EstimatorChoice, Reference};
 pub use error::ControlError;
-pub use gains::Gains;
+pub use gains::{Gains, GainsBuilder};
 pub use joint_limits::{JointLimits, JointLimitsWorkspace};
 pub use manipulability::{Manipulability, ManipulabilityWorkspace};
 pub use sub_task::{SubTask, SubTaskEval, SubTaskSignals, check_sub_task_gains};
 pub use user_defined::{Objective, UserSubTask};
+
+// Deliberate re-exports: the estimation types of the controller's API (crate docs).
+pub use selfmotion_estimation::{AdmissibleSet, EstimationError, Estimator, StateLayout, Update};
