@@ -23,7 +23,7 @@ pub enum ModelError {
         cols: usize,
     },
     /// An argument holds a NaN or an infinity.
-    #[error("{what}[{index}] is not finite ({value})")]
+    #[error("{what}[{index}] is not finite ({})", shown(*.value))]
     NonFinite {
         /// Which argument.
         what: &'static str,
@@ -33,7 +33,7 @@ pub enum ModelError {
         value: f64,
     },
     /// Physical link data that no real body can have (zero length, negative mass, ...).
-    #[error("link {link}: {what} = {value} is not physical ({why})")]
+    #[error("link {link}: {what} = {} is not physical ({why})", shown(*.value))]
     NonPhysical {
         /// Link index, from 0 at the base.
         link: usize,
@@ -54,7 +54,7 @@ pub enum ModelError {
     },
     /// A matrix that must be positive definite (or the Cholesky factor of
     /// one) has a pivot that is not finite and > 0.
-    #[error("{what}: pivot {pivot} is {value}, not finite and > 0")]
+    #[error("{what}: pivot {pivot} is {}, not finite and > 0", shown(*.value))]
     NotPositiveDefinite {
         /// Which matrix.
         what: &'static str,
@@ -72,7 +72,7 @@ pub enum ModelError {
         joint: usize,
     },
     /// The model needs more joints than were given.
-    #[error("a {what} needs at least {min} joints, got {got}")]
+    #[error("a {what} needs at least {}, got {got}", joints(*.min))]
     TooFewJoints {
         /// The kind of model.
         what: &'static str,
@@ -120,11 +120,75 @@ pub enum ModelError {
     },
     /// The data of one named element (link or joint) of a description are
     /// invalid.
-    #[error("{element}: {source}")]
+    #[error("{element}: {}", within(source))]
     InElement {
         /// The element, for example `link "panda_link2"` or `joint "j1"`.
         element: String,
         /// What is wrong with it.
         source: Box<ModelError>,
     },
+    /// A joint name that the description does not define.
+    #[error("unknown joint {name:?}; the moving joints are {known:?}")]
+    UnknownJoint {
+        /// The name asked for.
+        name: String,
+        /// The description's revolute, continuous and prismatic joints.
+        known: Vec<String>,
+    },
+    /// A `<mimic>` joint that moves with another joint: the serial-chain
+    /// model has independent joints only, so the mimic joint must be locked
+    /// (and its leader with it, at consistent values).
+    #[error(
+        "joint {name:?} mimics joint {leader:?}, and a dependent joint is not supported: {why}"
+    )]
+    Mimic {
+        /// The mimic joint.
+        name: String,
+        /// The joint it follows.
+        leader: String,
+        /// What to do about it.
+        why: String,
+    },
+    /// An input larger than a documented limit, refused before anything of
+    /// its size is allocated.
+    #[error("{what}: {got} is more than the limit of {limit}")]
+    TooLarge {
+        /// What was counted (for example `"URDF file size (bytes)"`).
+        what: &'static str,
+        /// The limit.
+        limit: usize,
+        /// The size found (a lower bound where counting stopped early).
+        got: usize,
+    },
+}
+
+/// `value` for a message: `infinity`, `-infinity` and `NaN` spelled out.
+pub(crate) fn shown(value: f64) -> String {
+    if value == f64::INFINITY {
+        "infinity".into()
+    } else if value == f64::NEG_INFINITY {
+        "-infinity".into()
+    } else {
+        value.to_string()
+    }
+}
+
+/// `"1 joint"`, `"2 joints"`.
+fn joints(count: usize) -> String {
+    if count == 1 {
+        "1 joint".into()
+    } else {
+        format!("{count} joints")
+    }
+}
+
+/// The message of an error inside a named element: a [`ModelError::NonPhysical`]
+/// without its link index (the element names the link or joint).
+fn within(source: &ModelError) -> String {
+    match source {
+        ModelError::NonPhysical {
+            what, value, why, ..
+        } => format!("{what} = {} is not physical ({why})", shown(*value)),
+        other => other.to_string(),
+    }
 }

@@ -26,7 +26,9 @@ impl RigidBody {
     /// tensor symmetric with principal moments that satisfy the triangle
     /// inequalities, which is the condition that the 4×4 pseudo-inertia
     /// [`RigidBody::pseudo_inertia`] is positive semidefinite (Wensing, Kim
-    /// and Slotine 2017), and no inertia without mass.
+    /// and Slotine 2017). A massless body may have a rotational inertia (its
+    /// pseudo-inertia is still positive semidefinite): URDF dummy links and
+    /// rotor inertias are written so, and Pinocchio keeps them too.
     ///
     /// # Errors
     /// [`ModelError::NonFinite`] or [`ModelError::NonPhysical`].
@@ -64,13 +66,6 @@ impl RigidBody {
                 "inertia asymmetry",
                 asymmetry,
                 "the inertia tensor must be symmetric",
-            ));
-        }
-        if mass == 0.0 && size > 0.0 {
-            return Err(non_physical(
-                "inertia of a massless body",
-                size,
-                "a body without mass has no inertia",
             ));
         }
         // Σ_c = ½ tr(I_c) 1 − I_c ⪰ 0  ⇔  principal moments satisfy the triangle inequalities.

@@ -29,7 +29,8 @@ pub(super) fn express(body: &RigidBody, pose: &Isometry3<f64>) -> Result<RigidBo
 /// `a`: `m = m_a + m_b`, `c = (m_a c_a + m_b c_b)/m`, and
 /// `I_c = Σ_k I_k + m_k ([d_k]ₓ[d_k]ₓᵀ)` with `d_k = c_k − c` (parallel-axis
 /// theorem). Two massless bodies give a massless body with its centre of mass
-/// at `a`'s.
+/// at `a`'s and the sum of their tensors (a massless body's tensor does not
+/// depend on the point it is taken about).
 ///
 /// # Errors
 /// [`ModelError::NonFinite`] or [`ModelError::NonPhysical`] from
@@ -38,7 +39,8 @@ pub(super) fn express(body: &RigidBody, pose: &Isometry3<f64>) -> Result<RigidBo
 pub(super) fn combine(a: &RigidBody, b: &RigidBody) -> Result<RigidBody, ModelError> {
     let mass = a.mass + b.mass;
     if mass == 0.0 {
-        return Ok(a.clone());
+        let inertia = symmetric(a.inertia_com + b.inertia_com);
+        return RigidBody::new(a.name.clone(), 0.0, a.com, inertia);
     }
     let com = (a.com * a.mass + b.com * b.mass) / mass;
     let shifted = |body: &RigidBody| {

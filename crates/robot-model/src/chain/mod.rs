@@ -27,6 +27,8 @@ mod urdf;
 pub use body::RigidBody;
 pub use dh::{DhLink, dh_transform, modified_dh_transform};
 pub use dynamics::{ChainDynamics, ChainWorkspace, Friction};
+#[cfg(feature = "urdf")]
+pub use urdf::{MAX_URDF_BYTES, MAX_URDF_DEPTH, UrdfChain, UrdfOptions, UrdfWarning};
 
 use crate::ModelError;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
