@@ -99,8 +99,8 @@ impl SerialChain {
     ///
     /// # Errors
     /// As [`SerialChain::from_urdf_str`], and [`ModelError::UnknownJoint`]
-    /// for a locked name that is no moving joint of the description,
-    /// [`ModelError::Urdf`] for a joint locked twice or a fixed joint locked,
+    /// for a locked name that is no moving joint of the description (a fixed
+    /// joint included), [`ModelError::Urdf`] for a joint locked twice,
     /// [`ModelError::InElement`] for a locked value that is not finite or
     /// outside the joint's limits.
     pub fn from_urdf_str_with(
