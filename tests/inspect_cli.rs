@@ -299,7 +299,8 @@ proptest! {
             None => own,
         };
         let given: Vec<f64> = phi.iter().copied().collect();
-        let report = inspect_case(&["--model", "panda"], &case, perturb.as_ref().map(|_| given.as_slice()));
+        // A perturbed φ need not be physically consistent: it is asked for.
+        let report = inspect_case(&["--model", "panda", "--non-physical"], &case, perturb.as_ref().map(|_| given.as_slice()));
         prop_assert_eq!(&report["model"], "panda");
         prop_assert_eq!(&report["tool"], "panda_tool");
         prop_assert_eq!(report["n"].as_u64(), Some(7));
@@ -553,7 +554,12 @@ fn bad_input_exits_2_and_names_the_problem() {
         ],
         "mass = -1",
     );
-    // Joints 4 to 7 fixed: three joints cannot be redundant for a 3-D position.
+}
+
+/// Issue 12: a chain that is not redundant (joints 4 to 7 fixed: three
+/// joints for a 3-D position) is inspected; the task quantities are printed.
+#[test]
+fn issue_12_non_redundant_chain_is_inspected() {
     let mut three = std::fs::read_to_string(PANDA).unwrap();
     for j in 4..=7 {
         let joint = format!("<joint name=\"panda_joint{j}\" type=");
@@ -563,18 +569,21 @@ fn bad_input_exits_2_and_names_the_problem() {
         );
     }
     let short = temp_file("inspect_three_joints.urdf", &three);
-    assert_refused(
-        &[
-            "inspect",
-            "--urdf",
-            short.to_str().unwrap(),
-            "--tool",
-            "panda_tool",
-            "--theta",
-            "0",
-        ],
-        "a redundant task needs n > m, got n = 3, m = 3",
-    );
+    let report = inspect(&[
+        "inspect",
+        "--urdf",
+        short.to_str().unwrap(),
+        "--tool",
+        "panda_tool",
+        "--theta",
+        "0.1,-0.4,0.3",
+        "--dtheta",
+        "0.2,0.1,-0.3",
+    ]);
+    assert_eq!(report["n"].as_u64(), Some(3));
+    assert_eq!(json_mat(&report, "J").nrows(), 3);
+    assert_eq!(json_mat(&report, "J").ncols(), 3);
+    assert_identities(&report);
 }
 
 #[test]

@@ -45,17 +45,15 @@ pub struct ChainWorkspace {
 }
 
 impl ChainTaskMap {
-    /// The tool-position task map (m = 3) of `chain`.
+    /// The tool-position task map (m = 3) of `chain`, for any number of
+    /// joints: `x(θ)`, `J` and `J̇` exist for a chain of three or fewer joints
+    /// too (`selfmotion inspect` prints them). The redundancy `n > m` is the
+    /// controller's requirement, checked where it is needed
+    /// ([`crate::Redundancy::new`]).
     ///
     /// # Errors
-    /// [`KinematicsError::NotRedundant`] unless the chain has `n > 3` joints:
-    /// the controller resolves the redundancy `n − m`, so a chain of three or
-    /// fewer joints is refused rather than handled as a square problem.
+    /// None today; the `Result` keeps the constructor's signature.
     pub fn new(chain: &SerialChain) -> Result<Self, KinematicsError> {
-        let n = chain.dof();
-        if n <= TASK_DIM {
-            return Err(KinematicsError::NotRedundant { n, m: TASK_DIM });
-        }
         Ok(Self {
             geometry: ChainGeometry::new(chain),
         })

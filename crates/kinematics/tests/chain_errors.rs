@@ -37,12 +37,17 @@ fn arm(n: usize) -> SerialChain {
         .unwrap()
 }
 
+/// Issue 12: a chain of three or fewer joints has a task map (for
+/// `inspect`); only the redundancy resolution the controller builds refuses
+/// it.
 #[test]
-fn chains_of_three_or_fewer_joints_are_refused() {
+fn issue_12_non_redundant_chains_have_a_task_map_but_no_redundancy() {
     for n in 1..=3 {
+        let map = ChainTaskMap::new(&arm(n)).unwrap();
+        assert_eq!(map.task_dim(), 3);
         assert_eq!(
-            ChainTaskMap::new(&arm(n)),
-            Err(KinematicsError::NotRedundant { n, m: 3 })
+            Redundancy::new(n, map.task_dim()).err(),
+            Some(KinematicsError::NotRedundant { n, m: 3 })
         );
     }
     assert!(ChainTaskMap::new(&arm(4)).is_ok());

@@ -8,61 +8,101 @@ mod report;
 mod robot;
 mod states;
 
-use options::{Options, StateSource};
+use clap::Parser;
+use clap::error::{ContextKind, ContextValue, ErrorKind};
+use options::{Cli, Command, Options, StateSource};
 use report::Report;
 use robot::Robot;
 use std::io::Write;
 use std::process::ExitCode;
 
-/// Top-level usage.
-const USAGE: &str = "\
-selfmotion <command>
-
-commands:
-  inspect   a model's dynamics and kinematics at joint states, as JSON
-            (see `selfmotion inspect --help`)";
-
 /// Exit status for bad input.
 const BAD_INPUT: u8 = 2;
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            // One line, whatever a parser's message holds.
-            let line: Vec<&str> = message.lines().map(str::trim).collect();
-            eprintln!("selfmotion: {}", line.join(" "));
-            ExitCode::from(BAD_INPUT)
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
+            return match e.print() {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(_) => ExitCode::from(BAD_INPUT),
+            };
         }
+        Err(e) => return fail(&command_line_message(&e)),
+    };
+    let result = match cli.command {
+        Command::Inspect(args) => args.options().and_then(|options| inspect(&options)),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => fail(&message),
     }
 }
 
-/// Runs the command the arguments name.
-fn run() -> Result<(), String> {
-    let args = std::env::args_os()
-        .skip(1)
-        .map(|a| {
-            a.into_string()
-                .map_err(|a| format!("argument {a:?} is not valid UTF-8"))
-        })
-        .collect::<Result<Vec<String>, String>>()?;
-    match args.first().map(String::as_str) {
-        Some("inspect") => match options::parse(&args[1..])? {
-            Some(options) => inspect(&options),
-            None => print(options::HELP),
-        },
-        Some("-h" | "--help") => print(USAGE),
-        Some(other) => Err(format!("unknown command {other:?} (try selfmotion --help)")),
-        None => Err("no command given (try selfmotion --help)".into()),
+/// Prints `message` on one line of stderr and gives the bad-input status.
+fn fail(message: &str) -> ExitCode {
+    // One line, whatever a parser's message holds.
+    let line: Vec<&str> = message.lines().map(str::trim).collect();
+    eprintln!("selfmotion: {}", line.join(" "));
+    ExitCode::from(BAD_INPUT)
+}
+
+/// A clap error in the wording the README documents ("unknown option",
+/// "needs a value", "is given twice"), clap's own first line otherwise.
+fn command_line_message(e: &clap::Error) -> String {
+    let context = |kind| match e.get(kind) {
+        Some(ContextValue::String(s)) => s.clone(),
+        Some(ContextValue::Strings(s)) => s.join(", "),
+        _ => String::new(),
+    };
+    // "--theta <a,b,...>" → "--theta".
+    let flag = || {
+        let arg = context(ContextKind::InvalidArg);
+        arg.split_whitespace().next().unwrap_or_default().to_owned()
+    };
+    match e.kind() {
+        ErrorKind::UnknownArgument => format!(
+            "unknown option {:?} (see selfmotion inspect --help)",
+            context(ContextKind::InvalidArg)
+        ),
+        ErrorKind::InvalidSubcommand => format!(
+            "unknown command {:?} (try selfmotion --help)",
+            context(ContextKind::InvalidSubcommand)
+        ),
+        ErrorKind::MissingSubcommand | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            "no command given (try selfmotion --help)".into()
+        }
+        ErrorKind::InvalidValue if context(ContextKind::InvalidValue).is_empty() => {
+            format!("{} needs a value", flag())
+        }
+        ErrorKind::ArgumentConflict
+            if context(ContextKind::PriorArg) == context(ContextKind::InvalidArg) =>
+        {
+            format!("{} is given twice", flag())
+        }
+        _ => {
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or_default();
+            first.trim_start_matches("error: ").to_owned()
+        }
     }
 }
 
 /// `selfmotion inspect`: loads the model, evaluates every state, prints JSON.
 fn inspect(options: &Options) -> Result<(), String> {
-    let robot = Robot::load(&options.model)?;
+    let (robot, warnings) = Robot::load(options)?;
+    for warning in &warnings {
+        eprintln!("selfmotion: warning: {warning}");
+    }
     let own = robot.parameters();
     let phi = match &options.phi {
-        Some(values) => states::values_for("--phi", values, own.nrows())?,
+        Some(values) => {
+            let phi = states::values_for("--phi", values, own.nrows())?;
+            if !options.non_physical {
+                robot.check_physical(phi.as_ref())?;
+            }
+            phi
+        }
         None => own,
     };
     let names = robot.parameter_names();

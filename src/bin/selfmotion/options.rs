@@ -1,41 +1,100 @@
-//! Command-line options of `selfmotion inspect`.
+//! Command-line options of `selfmotion`, parsed with `clap` (derive); the
+//! rules clap does not express (which model, which state source) are
+//! checked after it, with the messages the README promises.
 
 use crate::states::State;
+use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
-/// Usage of `selfmotion inspect`, printed by `--help`.
-pub const HELP: &str = "\
-selfmotion inspect: print a model's dynamics and kinematics at given joint states as JSON
+/// The `selfmotion` command line.
+#[derive(Debug, Parser)]
+#[command(
+    name = "selfmotion",
+    about = "Command-line tools on the selfmotion library",
+    disable_help_subcommand = true
+)]
+pub struct Cli {
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
 
-Usage:
-  selfmotion inspect MODEL [--phi a,b,...] STATE
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// A model's dynamics and kinematics at joint states, as JSON.
+    Inspect(InspectArgs),
+}
 
-MODEL (one of):
-  --model paper           the paper's planar 3-link arm (eq. 68, ERRATA E1), its phi,
-                          the tip-position task (m = 2)
-  --model panda           the shipped Franka Emika Panda (robots/panda.urdf), tool
-                          frame panda_tool unless --tool NAME, tool-position task (m = 3)
-  --urdf PATH --tool NAME a serial chain from a URDF file, from its root to the link
-                          NAME (the tool frame); viscous friction from <dynamics damping>
-  --phi a,b,...           use these p parameters instead of the model's own phi
+/// Notes printed after the options by `selfmotion inspect --help`.
+const INSPECT_NOTES: &str = "\
+MODEL is one of --model paper (the paper's planar 3-link arm, eq. 68 with ERRATA E1,
+its phi, the tip-position task m = 2), --model panda (the shipped Franka Emika Panda,
+tool frame panda_tool unless --tool NAME, tool-position task m = 3), or
+--urdf PATH --tool NAME (a serial chain from the URDF's root link to the link NAME).
+A chain's root link is its fixed base: its inertia is ignored. Chains of any number
+of joints are accepted (the redundancy n > m is the controller's requirement).
 
-STATE (one of):
-  --theta a,b,...         joint positions (rad or m), n values
-  [--dtheta a,b,...]      joint rates, n values (default 0)
-  [--ddtheta a,b,...]     joint accelerations, n values (default 0)
-  --states FILE.json      an array of {\"theta\": [...], \"dtheta\": [...], \"ddtheta\": [...]}
-                          (dtheta and ddtheta may be left out: zero)
+STATE is --theta (with --dtheta, --ddtheta, zero when left out) or --states FILE.json,
+an array of {\"theta\": [...], \"dtheta\": [...], \"ddtheta\": [...]}.
 
 Output (stdout): one JSON object per state (an array of them for --states) with
 model, tool, n, p, phi, parameters (the names of phi's entries, in order), theta,
 dtheta, ddtheta, M (n x n, rows), N, Y (n x p), Y_M = Y_M(theta, ddtheta),
 Y_N = Y_N(theta, dtheta), tau (inverse dynamics, = Y phi = M ddtheta + N), x, J
 (m x n) and Jdot. Numbers are printed in the shortest form that reads back to
-the same f64.
+the same f64. Warnings about the URDF (ignored root inertia, massless links with
+an inertia, one-sided limits) go to stderr.
+
+Limits: at most 256 joints (Y alone has n x 12n entries), 10,000 states and a
+16 MiB states file, 16 MiB and 64 nesting levels for a URDF.
 
 Exit status: 0 on success, 2 on bad input (unknown option, wrong list length,
 NaN or infinity, unreadable or malformed file, unknown tool frame, a model
-error), with a one-line message on stderr.";
+error, a phi that is not physically consistent without --non-physical), with a
+one-line message on stderr.";
+
+/// The options of `selfmotion inspect`, as given.
+#[derive(Debug, Args)]
+#[command(after_help = INSPECT_NOTES)]
+pub struct InspectArgs {
+    /// A built-in model: paper or panda.
+    #[arg(long, value_name = "NAME")]
+    model: Option<String>,
+    /// A URDF file (with --tool).
+    #[arg(long, value_name = "PATH")]
+    urdf: Option<PathBuf>,
+    /// The URDF link whose frame is the tool frame.
+    #[arg(long, value_name = "NAME")]
+    tool: Option<String>,
+    /// Lock the URDF joint NAME at VALUE (rad or m), making it fixed; needed for
+    /// moving joints off the root-to-tool path (fingers, a second arm). Repeatable.
+    #[arg(long, value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    lock: Vec<String>,
+    /// Add each joint's Coulomb friction (the URDF's <dynamics friction>) to phi
+    /// as jointJ.fc, with the smooth sign tanh(dtheta / SMOOTHING), SMOOTHING > 0
+    /// in rad/s or m/s (for example 0.01); chains only.
+    #[arg(long, value_name = "SMOOTHING", allow_hyphen_values = true)]
+    coulomb: Option<String>,
+    /// Use these p parameters instead of the model's own phi.
+    #[arg(long, value_name = "a,b,...", allow_hyphen_values = true)]
+    phi: Option<String>,
+    /// Accept a --phi that is not physically consistent (M may be indefinite).
+    #[arg(long)]
+    non_physical: bool,
+    /// Joint positions (rad or m), n values.
+    #[arg(long, value_name = "a,b,...", allow_hyphen_values = true)]
+    theta: Option<String>,
+    /// Joint rates, n values (default 0).
+    #[arg(long, value_name = "a,b,...", allow_hyphen_values = true)]
+    dtheta: Option<String>,
+    /// Joint accelerations, n values (default 0).
+    #[arg(long, value_name = "a,b,...", allow_hyphen_values = true)]
+    ddtheta: Option<String>,
+    /// A JSON file of states.
+    #[arg(long, value_name = "FILE.json")]
+    states: Option<PathBuf>,
+}
 
 /// Where the model comes from.
 #[derive(Debug, Clone, PartialEq)]
@@ -70,92 +129,69 @@ pub enum StateSource {
 pub struct Options {
     /// The model.
     pub model: ModelChoice,
+    /// Joints to lock, `(name, value)`.
+    pub locked: Vec<(String, f64)>,
+    /// The Coulomb smoothing, if Coulomb friction is on.
+    pub coulomb: Option<f64>,
     /// `φ` in place of the model's own, unchecked length.
     pub phi: Option<Vec<f64>>,
+    /// Whether a non-physical `--phi` is accepted.
+    pub non_physical: bool,
     /// The states.
     pub states: StateSource,
 }
 
-/// The flags that take a value, as given (each at most once).
-#[derive(Default)]
-struct Raw {
-    model: Option<String>,
-    urdf: Option<String>,
-    tool: Option<String>,
-    phi: Option<String>,
-    theta: Option<String>,
-    dtheta: Option<String>,
-    ddtheta: Option<String>,
-    states: Option<String>,
-}
-
-impl Raw {
-    /// The slot of flag `name`, `None` for an unknown flag.
-    fn slot(&mut self, name: &str) -> Option<&mut Option<String>> {
-        Some(match name {
-            "--model" => &mut self.model,
-            "--urdf" => &mut self.urdf,
-            "--tool" => &mut self.tool,
-            "--phi" => &mut self.phi,
-            "--theta" => &mut self.theta,
-            "--dtheta" => &mut self.dtheta,
-            "--ddtheta" => &mut self.ddtheta,
-            "--states" => &mut self.states,
-            _ => return None,
+impl InspectArgs {
+    /// The options these arguments ask for.
+    pub fn options(self) -> Result<Options, String> {
+        let model = model_choice(self.model, self.urdf, self.tool)?;
+        if model == ModelChoice::Paper && !self.lock.is_empty() {
+            return Err("--lock applies to URDF models only".into());
+        }
+        let locked = self
+            .lock
+            .iter()
+            .map(|s| lock(s))
+            .collect::<Result<_, _>>()?;
+        let coulomb = match self.coulomb {
+            None => None,
+            Some(_) if model == ModelChoice::Paper => {
+                return Err("--coulomb applies to chains (--model panda, --urdf) only".into());
+            }
+            Some(s) => Some(
+                number("--coulomb", &s)
+                    .ok()
+                    .filter(|v| v.is_finite() && *v > 0.0)
+                    .ok_or_else(|| format!("--coulomb: {s:?} is not a finite number > 0"))?,
+            ),
+        };
+        let phi = self.phi.as_deref().map(|s| list("--phi", s)).transpose()?;
+        let states = state_source(self.states, self.theta, self.dtheta, self.ddtheta)?;
+        Ok(Options {
+            model,
+            locked,
+            coulomb,
+            phi,
+            non_physical: self.non_physical,
+            states,
         })
     }
 }
 
-/// Parses the arguments after `inspect`: `Ok(None)` for `--help`.
-///
-/// Flags take their value as the next argument or after `=`
-/// (`--theta=0.1,0.2`), so negative numbers need no quoting.
-pub fn parse(args: &[String]) -> Result<Option<Options>, String> {
-    let mut raw = Raw::default();
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        if arg == "-h" || arg == "--help" {
-            return Ok(None);
-        }
-        let (name, inline) = match arg.split_once('=') {
-            Some((name, value)) if name.starts_with("--") => (name, Some(value.to_owned())),
-            _ => (arg.as_str(), None),
-        };
-        let slot = raw
-            .slot(name)
-            .ok_or_else(|| format!("unknown option {arg:?} (see selfmotion inspect --help)"))?;
-        if slot.is_some() {
-            return Err(format!("{name} is given twice"));
-        }
-        let value = match inline {
-            Some(value) => value,
-            None => it
-                .next()
-                .cloned()
-                .ok_or_else(|| format!("{name} needs a value"))?,
-        };
-        *slot = Some(value);
-    }
-    let model = model_choice(&mut raw)?;
-    let phi = raw.phi.as_deref().map(|s| list("--phi", s)).transpose()?;
-    let states = state_source(raw)?;
-    Ok(Some(Options { model, phi, states }))
-}
-
 /// The model named by `--model` or `--urdf` and `--tool`.
-fn model_choice(raw: &mut Raw) -> Result<ModelChoice, String> {
-    let tool = raw.tool.take();
-    match (raw.model.take(), raw.urdf.take()) {
+fn model_choice(
+    model: Option<String>,
+    urdf: Option<PathBuf>,
+    tool: Option<String>,
+) -> Result<ModelChoice, String> {
+    match (model, urdf) {
         (Some(_), Some(_)) => Err("give either --model or --urdf, not both".into()),
         (None, None) => {
             Err("no model: give --model paper, --model panda or --urdf PATH --tool NAME".into())
         }
         (None, Some(path)) => {
             let tool = tool.ok_or("--urdf needs --tool NAME (the tool frame's link)")?;
-            Ok(ModelChoice::Urdf {
-                path: path.into(),
-                tool,
-            })
+            Ok(ModelChoice::Urdf { path, tool })
         }
         (Some(name), None) => match (name.as_str(), tool) {
             ("paper", None) => Ok(ModelChoice::Paper),
@@ -169,29 +205,51 @@ fn model_choice(raw: &mut Raw) -> Result<ModelChoice, String> {
 }
 
 /// The states of `--states` or of the three lists.
-fn state_source(raw: Raw) -> Result<StateSource, String> {
-    match (raw.states, raw.theta) {
+fn state_source(
+    states: Option<PathBuf>,
+    theta: Option<String>,
+    dtheta: Option<String>,
+    ddtheta: Option<String>,
+) -> Result<StateSource, String> {
+    match (states, theta) {
         (Some(_), Some(_)) => Err("give either --states or --theta, not both".into()),
         (None, None) => Err("no state: give --theta (and --dtheta, --ddtheta) or --states".into()),
         (Some(path), None) => {
-            if raw.dtheta.is_some() || raw.ddtheta.is_some() {
+            if dtheta.is_some() || ddtheta.is_some() {
                 return Err("--dtheta and --ddtheta go with --theta, not --states".into());
             }
-            Ok(StateSource::File(path.into()))
+            Ok(StateSource::File(path))
         }
         (None, Some(theta)) => {
             let optional = |name, value: Option<String>| value.map(|s| list(name, &s)).transpose();
             Ok(StateSource::Lists(State {
                 theta: list("--theta", &theta)?,
-                dtheta: optional("--dtheta", raw.dtheta)?,
-                ddtheta: optional("--ddtheta", raw.ddtheta)?,
+                dtheta: optional("--dtheta", dtheta)?,
+                ddtheta: optional("--ddtheta", ddtheta)?,
             }))
         }
     }
 }
 
+/// `NAME=VALUE` of `--lock`.
+fn lock(s: &str) -> Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .filter(|(name, _)| !name.trim().is_empty())
+        .ok_or_else(|| format!("--lock: {s:?} is not NAME=VALUE"))?;
+    let value = number(&format!("--lock {name}"), value)?;
+    Ok((name.trim().to_owned(), value))
+}
+
+/// One number given to flag `name`.
+fn number(name: &str, s: &str) -> Result<f64, String> {
+    let item = s.trim();
+    item.parse::<f64>()
+        .map_err(|_| format!("{name}: {item:?} is not a number"))
+}
+
 /// A comma-separated list of numbers given to flag `name`.
-fn list(name: &str, s: &str) -> Result<Vec<f64>, String> {
+pub fn list(name: &str, s: &str) -> Result<Vec<f64>, String> {
     s.split(',')
         .enumerate()
         .map(|(i, item)| {

@@ -1,12 +1,14 @@
 //! The models `selfmotion inspect` can load and their evaluation at one state.
 
-use crate::options::ModelChoice;
+use crate::options::{ModelChoice, Options};
 use crate::states::JointState;
 use faer::reborrow::ReborrowMut;
 use faer::{Col, ColMut, ColRef, Mat, MatMut};
 use selfmotion::kinematics::{ChainTaskMap, PlanarTask, PlanarTaskMap, TaskMap};
-use selfmotion::model::chain::SerialChain;
-use selfmotion::model::{ChainDynamics, Dynamics, Friction, ModelError, PaperArm};
+use selfmotion::model::chain::{RigidBody, SerialChain, UrdfOptions};
+use selfmotion::model::{
+    ChainDynamics, Dynamics, Friction, InertiaCertificate, ModelError, PaperArm,
+};
 
 /// The shipped Panda description, embedded so that the binary runs anywhere.
 const PANDA_URDF: &str = include_str!("../../../robots/panda.urdf");
@@ -16,6 +18,13 @@ const PANDA_URDF: &str = include_str!("../../../robots/panda.urdf");
 const BODY_PARAMETER_NAMES: [&str; 10] = [
     "m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz",
 ];
+
+/// Most joints `inspect` evaluates: its output holds `Y`, `Y_M` and `Y_N`, each
+/// n × 12n, so the size is checked before anything of it is allocated.
+pub const MAX_JOINTS: usize = 256;
+
+/// Relative tolerance of the physical-consistency check of `--phi`.
+const CONSISTENCY_TOLERANCE: f64 = 1e-12;
 
 /// A loaded model: dynamics and task map.
 // One value per run: the size difference of the variants does not matter.
@@ -61,33 +70,97 @@ pub struct Evaluation {
 }
 
 impl Robot {
-    /// Loads the model `choice` names.
-    pub fn load(choice: &ModelChoice) -> Result<Self, String> {
-        let (name, chain) = match choice {
+    /// Loads the model `options` names, with its URDF warnings (the
+    /// caller prints them).
+    pub fn load(options: &Options) -> Result<(Self, Vec<String>), String> {
+        let urdf = UrdfOptions {
+            locked: options.locked.clone(),
+        };
+        let (name, read) = match &options.model {
             ModelChoice::Paper => {
                 let task = PlanarTaskMap::new(&PaperArm::LINK_LENGTHS, PlanarTask::Position)
                     .map_err(|e| format!("paper arm task map: {e}"))?;
-                return Ok(Self::Paper { task });
+                return Ok((Self::Paper { task }, Vec::new()));
             }
             ModelChoice::Panda { tool } => (
                 "panda".to_owned(),
-                SerialChain::from_urdf_str(PANDA_URDF, tool),
+                SerialChain::from_urdf_str_with(PANDA_URDF, tool, &urdf),
             ),
             ModelChoice::Urdf { path, tool } => (
                 path.display().to_string(),
-                SerialChain::from_urdf_file(path, tool),
+                SerialChain::from_urdf_file_with(path, tool, &urdf),
             ),
         };
-        let chain = chain.map_err(|e| format!("model {name}: {e}"))?;
+        let read = read.map_err(|e| format!("model {name}: {e}"))?;
+        let chain = read.chain;
+        if chain.dof() > MAX_JOINTS {
+            return Err(format!(
+                "model {name}: {} joints, more than inspect's limit of {MAX_JOINTS}",
+                chain.dof()
+            ));
+        }
+        let warnings = read
+            .warnings
+            .iter()
+            .map(|w| format!("model {name}: {w}"))
+            .collect();
         let task =
             ChainTaskMap::new(&chain).map_err(|e| format!("model {name}: tool position: {e}"))?;
-        let dynamics = ChainDynamics::new(chain, Friction::Viscous)
-            .map_err(|e| format!("model {name}: {e}"))?;
-        Ok(Self::Chain {
+        let friction = match options.coulomb {
+            None => Friction::Viscous,
+            Some(smoothing) => Friction::ViscousAndCoulomb { smoothing },
+        };
+        let dynamics =
+            ChainDynamics::new(chain, friction).map_err(|e| format!("model {name}: {e}"))?;
+        let robot = Self::Chain {
             name,
             dynamics,
             task,
-        })
+        };
+        Ok((robot, warnings))
+    }
+
+    /// `Ok` if `phi` is certified physical: every block of the model's
+    /// inertia certificate ([`PaperArm::inertia_certificate`],
+    /// [`ChainDynamics::inertia_certificate`]) is positive semidefinite at
+    /// `phi`, which gives `M(θ;φ) ⪰ 0` for every `θ`. A chain with a prismatic
+    /// joint has no certificate; its bodies' pseudo-inertias
+    /// ([`RigidBody::pseudo_inertia`], the same blocks up to a congruence)
+    /// are checked instead, which is physical consistency itself.
+    pub fn check_physical(&self, phi: ColRef<'_, f64>) -> Result<(), String> {
+        let values: Vec<f64> = phi.iter().copied().collect();
+        let blocks = match self {
+            Self::Paper { .. } => certified_blocks(&PaperArm.inertia_certificate(), &values),
+            Self::Chain { dynamics, .. } => match dynamics.inertia_certificate(1.0) {
+                Ok(certificate) => certified_blocks(&certificate, &values),
+                Err(_) => (0..dynamics.dof())
+                    .map(|i| {
+                        let pi: [f64; 10] = std::array::from_fn(|c| values[10 * i + c]);
+                        let j = RigidBody::pseudo_inertia(&pi);
+                        Mat::from_fn(4, 4, |r, c| j[(r, c)])
+                    })
+                    .collect(),
+            },
+        };
+        for (k, block) in blocks.iter().enumerate() {
+            let lowest = block
+                .self_adjoint_eigenvalues(faer::Side::Lower)
+                .map_err(|e| format!("--phi: eigenvalues of certificate block {k}: {e:?}"))?
+                .into_iter()
+                .fold(f64::INFINITY, f64::min);
+            let size = (0..block.nrows())
+                .map(|r| block[(r, r)].abs())
+                .fold(0.0, f64::max);
+            if lowest.is_nan() || lowest < -CONSISTENCY_TOLERANCE * size {
+                return Err(format!(
+                    "--phi is not physically consistent: block {} of the inertia certificate \
+                     has the eigenvalue {lowest:e} < 0, so M(theta; phi) may be indefinite \
+                     (give --non-physical to use it anyway)",
+                    k + 1
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The model's name.
@@ -125,17 +198,25 @@ impl Robot {
 
     /// The names of `φ`'s entries, in order: `phi1`…`phi6` and
     /// `joint1.fv`…`joint3.fv` for the paper's arm (its φ7…φ9 are the joints'
-    /// viscous friction); `bodyI.m`, `bodyI.mcx`, … `bodyI.Izz` per body and
-    /// `jointJ.fv` per joint for a chain (from 1 at the base).
+    /// viscous friction); `bodyI.m`, `bodyI.mcx`, … `bodyI.Izz` per body,
+    /// `jointJ.fv` per joint and, with `--coulomb`, `jointJ.fc` per joint for
+    /// a chain (from 1 at the base).
     pub fn parameter_names(&self) -> Vec<String> {
         let n = self.dof();
         let friction = (1..=n).map(|j| format!("joint{j}.fv"));
         match self {
             Self::Paper { .. } => (1..=6).map(|k| format!("phi{k}")).chain(friction).collect(),
-            Self::Chain { .. } => (1..=n)
-                .flat_map(|i| BODY_PARAMETER_NAMES.map(|c| format!("body{i}.{c}")))
-                .chain(friction)
-                .collect(),
+            Self::Chain { dynamics, .. } => {
+                let coulomb = match dynamics.friction() {
+                    Friction::Viscous => 0..0,
+                    Friction::ViscousAndCoulomb { .. } => 1..n + 1,
+                };
+                (1..=n)
+                    .flat_map(|i| BODY_PARAMETER_NAMES.map(|c| format!("body{i}.{c}")))
+                    .chain(friction)
+                    .chain(coulomb.map(|j| format!("joint{j}.fc")))
+                    .collect()
+            }
         }
     }
 
@@ -146,6 +227,21 @@ impl Robot {
             Self::Chain { dynamics, task, .. } => evaluate(dynamics, task, phi, state),
         }
     }
+}
+
+/// The blocks `B_k(φ) = Σᵢ φᵢ A_{k,i}` of `certificate` at `phi`.
+fn certified_blocks(certificate: &InertiaCertificate, phi: &[f64]) -> Vec<Mat<f64>> {
+    certificate
+        .blocks
+        .iter()
+        .map(|block| {
+            let mut sum = Mat::<f64>::zeros(block[0].nrows(), block[0].ncols());
+            for (a, &value) in block.iter().zip(phi) {
+                sum += a * value;
+            }
+            sum
+        })
+        .collect()
 }
 
 /// The full regressor and inverse dynamics of a model, on top of [`Dynamics`].

@@ -2,6 +2,7 @@
 
 use faer::Col;
 use serde::Deserialize;
+use std::io::Read;
 use std::path::Path;
 
 /// One joint state as given: `θ` and, optionally, `θ̇` and `θ̈` (zero when
@@ -51,9 +52,16 @@ impl State {
 /// naming `what` otherwise.
 pub fn values_for(what: &str, values: &[f64], len: usize) -> Result<Col<f64>, String> {
     if values.len() != len {
+        let count = |k: usize| {
+            if k == 1 {
+                "1 value".to_owned()
+            } else {
+                format!("{k} values")
+            }
+        };
         return Err(format!(
-            "{what} has {} values, the model needs {len}",
-            values.len()
+            "{what} has {}, the model needs {len}",
+            count(values.len())
         ));
     }
     if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
@@ -62,18 +70,50 @@ pub fn values_for(what: &str, values: &[f64], len: usize) -> Result<Col<f64>, St
     Ok(Col::from_fn(len, |i| values[i]))
 }
 
-/// The states of the JSON file at `path`: a non-empty array of [`State`]s.
+/// Largest states file read (bytes): 16 MiB.
+pub const MAX_STATES_BYTES: usize = 16 << 20;
+
+/// Most states in one file.
+pub const MAX_STATES: usize = 10_000;
+
+/// The states of the JSON file at `path`: a non-empty array of at most
+/// [`MAX_STATES`] [`State`]s, from at most [`MAX_STATES_BYTES`] bytes (no
+/// more are read).
 pub fn read_file(path: &Path) -> Result<Vec<State>, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read states file {}: {e}", path.display()))?;
-    let states: Vec<State> = serde_json::from_str(&text).map_err(|e| {
-        format!(
-            "states file {}: malformed JSON (an array of {{\"theta\": [...], \"dtheta\": [...], \"ddtheta\": [...]}} expected): {e}",
+    let unreadable = |e: std::io::Error| format!("cannot read states file {}: {e}", path.display());
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|file| {
+            file.take(MAX_STATES_BYTES as u64 + 1)
+                .read_to_end(&mut bytes)
+        })
+        .map_err(unreadable)?;
+    if bytes.len() > MAX_STATES_BYTES {
+        return Err(format!(
+            "states file {}: more than the limit of {MAX_STATES_BYTES} bytes",
             path.display()
+        ));
+    }
+    let text = String::from_utf8(bytes)
+        .map_err(|e| format!("states file {}: not UTF-8 text ({e})", path.display()))?;
+    parse(&text).map_err(|e| format!("states file {}: {e}", path.display()))
+}
+
+/// The states of the JSON text `text` (the states file's contents).
+pub fn parse(text: &str) -> Result<Vec<State>, String> {
+    let states: Vec<State> = serde_json::from_str(text).map_err(|e| {
+        format!(
+            "malformed JSON (an array of {{\"theta\": [...], \"dtheta\": [...], \"ddtheta\": [...]}} expected): {e}"
         )
     })?;
     if states.is_empty() {
-        return Err(format!("states file {}: no states", path.display()));
+        return Err("no states".into());
+    }
+    if states.len() > MAX_STATES {
+        return Err(format!(
+            "{} states, more than the limit of {MAX_STATES}",
+            states.len()
+        ));
     }
     Ok(states)
 }
