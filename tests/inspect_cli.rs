@@ -612,3 +612,194 @@ fn help_prints_usage() {
         assert!(text.contains(flag), "--help does not mention {flag}");
     }
 }
+
+/// The iiwa-like fixture of the model crate (root link with an inertia, a
+/// massless dummy tool link with a tiny one), Coulomb friction 0.7 N·m on
+/// every joint.
+fn iiwa_with_friction() -> PathBuf {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/crates/robot-model/tests/urdf/iiwa_like.urdf"
+    ))
+    .unwrap()
+    .replace(
+        r#"<dynamics damping="0.5"/>"#,
+        r#"<dynamics damping="0.5" friction="0.7"/>"#,
+    );
+    temp_file("inspect_iiwa_friction.urdf", &text)
+}
+
+/// Runs a command that must succeed; its report and its stderr lines.
+fn inspect_with_warnings(args: &[&str]) -> (Value, Vec<String>) {
+    let out = run(args);
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(out.status.success(), "{args:?} failed: {stderr}");
+    let report = serde_json::from_slice(&out.stdout).unwrap();
+    (report, stderr.lines().map(str::to_owned).collect())
+}
+
+const IIWA_STATE: [&str; 6] = [
+    "--theta",
+    "0.1,-0.4,0.3,1.2,-0.5,0.2,0.9",
+    "--dtheta",
+    "0.2,0.1,-0.3,0.004,-1,0.5,0",
+    "--ddtheta",
+    "1,-2,0.5,0.3,0,-1,2",
+];
+
+#[test]
+fn issue_12_coulomb_friction_is_read_into_phi_only_when_asked() {
+    let path = iiwa_with_friction();
+    let model = [
+        "inspect",
+        "--urdf",
+        path.to_str().unwrap(),
+        "--tool",
+        "tool0",
+    ];
+    let (plain, warnings) = inspect_with_warnings(&[&model[..], &IIWA_STATE].concat());
+    assert_eq!(plain["p"].as_u64(), Some(77));
+    // The root link's inertia and the dummy link are reported, not refused.
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    assert!(warnings[0].contains("warning") && warnings[0].contains("lbr_iiwa_link_0"));
+    assert!(warnings[1].contains("\"tool0\"") && warnings[1].contains("no mass"));
+
+    let coulomb = [&model[..], &["--coulomb", "0.01"], &IIWA_STATE].concat();
+    let (report, _) = inspect_with_warnings(&coulomb);
+    assert_eq!(report["p"].as_u64(), Some(84));
+    let names: Vec<&str> = report["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(names[77], "joint1.fc");
+    assert_eq!(names[83], "joint7.fc");
+    let phi = numbers(&report["phi"], "phi");
+    assert_eq!(phi[..77], numbers(&plain["phi"], "phi")[..]);
+    assert!(phi[77..].iter().all(|&f| f == 0.7), "{:?}", &phi[77..]);
+    assert_identities(&report);
+    // The friction torque is the difference: 0.7 tanh(θ̇ / 0.01) per joint.
+    let (with, without) = (json_col(&report, "tau"), json_col(&plain, "tau"));
+    let dtheta = json_col(&report, "dtheta");
+    for j in 0..7 {
+        let friction = 0.7 * (dtheta[j] / 0.01).tanh();
+        assert!((with[j] - without[j] - friction).abs() < 1e-12, "joint {j}");
+    }
+    assert_refused(
+        &[&model[..], &["--coulomb", "0"], &IIWA_STATE].concat(),
+        "--coulomb",
+    );
+    assert_refused(
+        &[
+            "inspect",
+            "--model",
+            "paper",
+            "--coulomb",
+            "0.1",
+            "--theta",
+            "0,0,0",
+        ],
+        "--coulomb applies to chains",
+    );
+}
+
+#[test]
+fn issue_12_lock_option_fixes_a_joint() {
+    let path = iiwa_with_friction();
+    let model = [
+        "inspect",
+        "--urdf",
+        path.to_str().unwrap(),
+        "--tool",
+        "tool0",
+    ];
+    let args = [
+        &model[..],
+        &[
+            "--lock",
+            "lbr_iiwa_joint_4=0.4",
+            "--theta",
+            "0.1,-0.4,0.3,-0.5,0.2,0.9",
+        ],
+    ]
+    .concat();
+    let (report, _) = inspect_with_warnings(&args);
+    assert_eq!(report["n"].as_u64(), Some(6));
+    assert_identities(&report);
+    let state = ["--theta", "0,0,0,0,0,0"];
+    for (lock, names) in [
+        ("joint4", "--lock: \"joint4\" is not NAME=VALUE"),
+        ("=1", "is not NAME=VALUE"),
+        ("lbr_iiwa_joint_4=x", "\"x\" is not a number"),
+        ("thumb=0", "unknown joint \"thumb\""),
+        ("lbr_iiwa_joint_4=9", "locked position = 9"),
+    ] {
+        assert_refused(&[&model[..], &["--lock", lock], &state].concat(), names);
+    }
+}
+
+#[test]
+fn issue_12_indefinite_phi_is_refused_unless_asked_for() {
+    // φ3 < 0: the paper arm's certificate block K0 is not positive semidefinite.
+    let phi = "1.2746,0.5,-0.1,0.3,0.1,0.1,1,1,1";
+    let args = [
+        "inspect", "--model", "paper", "--theta", "0,0,0", "--phi", phi,
+    ];
+    assert_refused(&args, "--phi is not physically consistent");
+    inspect(&[&args[..], &["--non-physical"]].concat());
+    // The Panda's φ with one body's mass negative.
+    let mut own: Vec<f64> = panda().parameters().iter().copied().collect();
+    own[20] = -own[20];
+    let theta = "0,0,0,0,0,0,0";
+    let phi = list(&own);
+    let args = [
+        "inspect", "--model", "panda", "--theta", theta, "--phi", &phi,
+    ];
+    assert_refused(&args, "block 3 of the inertia certificate");
+    inspect(&[&args[..], &["--non-physical"]].concat());
+}
+
+#[test]
+fn issue_12_sizes_over_the_limits_are_refused_before_allocating() {
+    let mut xml = String::from("<robot name=\"long\"><link name=\"l0\"/>");
+    for i in 1..=300 {
+        xml += &format!(
+            r#"<link name="l{i}"/><joint name="j{i}" type="continuous"><origin xyz="0 0 0.1"/><parent link="l{p}"/><child link="l{i}"/></joint>"#,
+            p = i - 1
+        );
+    }
+    let path = temp_file("inspect_300_joints.urdf", &(xml + "</robot>"));
+    assert_refused(
+        &[
+            "inspect",
+            "--urdf",
+            path.to_str().unwrap(),
+            "--tool",
+            "l300",
+            "--theta",
+            "0",
+        ],
+        "300 joints, more than inspect's limit of 256",
+    );
+    let many = format!(
+        "[{}{{\"theta\": [0, 0, 0]}}]",
+        "{\"theta\": [0, 0, 0]},".repeat(10_000)
+    );
+    let path = temp_file("inspect_many_states.json", &many);
+    assert_refused(
+        &[
+            "inspect",
+            "--model",
+            "paper",
+            "--states",
+            path.to_str().unwrap(),
+        ],
+        "10001 states, more than the limit of 10000",
+    );
+    #[cfg(target_os = "linux")]
+    assert_refused(
+        &["inspect", "--model", "paper", "--states", "/dev/zero"],
+        "more than the limit of 16777216 bytes",
+    );
+}
