@@ -38,6 +38,9 @@
 //!   (`det(JJᵀ)`) and [`UserSubTask`] (any β, derivatives by automatic
 //!   differentiation);
 //! - [`Controller`]: the assembled step with its [`Diagnostics`];
+//! - [`SampledController`]: the controller as a robot's control loop calls
+//!   it, once per sampling period, its states advanced by the
+//!   [`discrete_update`] (below);
 //! - [`ControlError`]: every way the layer can refuse its input.
 //!
 //! ## Example
@@ -100,13 +103,87 @@
 //! assert!(dstate.iter().all(|v| v.is_finite()));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! ## On a real robot
+//! A control loop (a real-time thread, a ROS 2 node's timer) calls
+//! [`SampledController::step`] once per period with the measured `θ`, `θ̇`,
+//! the time and the reference at that time, and sends the torque to the
+//! drives until the next call. The controller's own states (`φ̂`, `R = Γ⁻¹`,
+//! the filters) live inside and are advanced over each period by a discrete
+//! update with a fixed amount of work; nothing is allocated after
+//! construction. A failed call keeps the last good torque and returns the
+//! error. Here 1 kHz on the paper's arm, with drives that report the torque
+//! they applied:
+//!
+//! ```
+//! use faer::{Col, ColRef, Mat};
+//! use selfmotion_control::{
+//!     Controller, EstimatorChoice, Gains, JointLimits, Measurement, Reference, SampledController,
+//! };
+//! use selfmotion_estimation::AdmissibleSet;
+//! use selfmotion_kinematics::{PlanarTask, PlanarTaskMap};
+//! use selfmotion_model::PaperArm;
+//!
+//! let task = PlanarTaskMap::new(&PaperArm::LINK_LENGTHS, PlanarTask::Position)?;
+//! let limits = JointLimits::new(&[0.5, 0.5, 0.1], &[2.0, 2.0, 6.0])?;
+//! let set = AdmissibleSet::new(PaperArm.inertia_certificate(), 1e-3, 1e-3)?;
+//! let controller = Controller::new(
+//!     PaperArm, task, limits, Gains::paper(), set, EstimatorChoice::default(),
+//! )?
+//! .with_torque_limits(&[5.0, 5.0, 5.0])?; // N·m
+//! let phi = PaperArm::parameters_from_links(&PaperArm::links());
+//! let phi_hat0 = Col::from_fn(9, |i| 0.5 * phi[i]);
+//! let theta0 = [0.6, 0.6, 3.3];
+//! let mut robot = SampledController::new(
+//!     controller,
+//!     ColRef::from_slice(&theta0),
+//!     ColRef::from_slice(&[0.0; 3]),
+//!     phi_hat0.as_ref(),
+//!     Mat::identity(9, 9).as_ref(),
+//! )?;
+//!
+//! let period = 1e-3; // s
+//! let (theta, dtheta, mut applied) = (theta0, [0.0; 3], [0.0; 3]);
+//! for k in 0..5 {
+//!     let t = k as f64 * period;
+//!     // Read the encoders and the drives (here: a robot that does not move).
+//!     let measurement = Measurement {
+//!         t,
+//!         theta: ColRef::from_slice(&theta),
+//!         dtheta: ColRef::from_slice(&dtheta),
+//!         applied_torque: Some(ColRef::from_slice(&applied)),
+//!     };
+//!     // The reference at t (from a trajectory generator or a topic).
+//!     let (x_d, dx_d, ddx_d) = ([0.3, 0.5], [0.0, 0.05], [0.0, 0.0]);
+//!     let reference = Reference {
+//!         position: ColRef::from_slice(&x_d),
+//!         velocity: ColRef::from_slice(&dx_d),
+//!         acceleration: ColRef::from_slice(&ddx_d),
+//!     };
+//!     match robot.step(measurement, reference) {
+//!         Ok(tau) => {
+//!             // Send τ to the drives; they report what they applied.
+//!             for i in 0..3 {
+//!                 applied[i] = tau[i];
+//!             }
+//!         }
+//!         // The last good torque stays available: hold it, or stop safely.
+//!         Err(error) => eprintln!("control error at t = {t} s: {error}"),
+//!     }
+//!     assert!((0..3).all(|i| robot.torque()[i].abs() <= 5.0));
+//! }
+//! assert_eq!(robot.last_sample_time(), Some(4.0 * period));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod controller;
+pub mod discrete_update;
 mod error;
 mod gains;
 mod joint_limits;
 mod manipulability;
 pub mod null_space;
+mod sampled;
 mod sub_task;
 pub mod task_space;
 mod user_defined;
@@ -116,5 +193,6 @@ pub use error::ControlError;
 pub use gains::Gains;
 pub use joint_limits::{JointLimits, JointLimitsWorkspace};
 pub use manipulability::{Manipulability, ManipulabilityWorkspace};
+pub use sampled::{Measurement, SampledController, SampledError};
 pub use sub_task::{SubTask, SubTaskEval, SubTaskSignals, check_sub_task_gains};
 pub use user_defined::{Objective, UserSubTask};

@@ -71,7 +71,7 @@ use selfmotion_model::dense;
 const SYMMETRY_TOLERANCE: f64 = 1e-12;
 
 /// One block `B_k(φ) = Σᵢ φᵢ A_{k,i}` with its evaluation buffers.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct Block {
     /// The nonzero entries of the coefficient matrices, `(i, r, c, (A_{k,i})_rc)`,
     /// both triangles: a block depends on few parameters (one body's ten for a
@@ -99,8 +99,10 @@ struct Entry {
 /// constraint `h(φ) = (Σ_k tr B_k(φ)⁻¹)⁻¹ − μ ≤ min_k λ_min(B_k(φ)) − μ` with
 /// its gradient ([module docs](self)).
 ///
-/// Every buffer is allocated by [`AdmissibleSet::new`]; evaluations allocate nothing.
-#[derive(Debug)]
+/// Every buffer is allocated by [`AdmissibleSet::new`]; evaluations allocate
+/// nothing. A clone has its own buffers (a sampled-data controller keeps one
+/// to cut its discrete steps back to the set).
+#[derive(Debug, Clone)]
 pub struct AdmissibleSet {
     blocks: Vec<Block>,
     scale: f64,

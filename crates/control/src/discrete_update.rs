@@ -1,0 +1,236 @@
+//! The controller's own states advanced over one sampling period at a held
+//! measurement: exact filters and a linearly implicit least-squares step in
+//! information form, with a fixed amount of work.
+//!
+//! Over a period `[t_k, t_k + h]` a sampled-data controller holds the
+//! measurement `(θ_k, θ̇_k)` and the drives hold the torque `τ_a` (the one
+//! computed at `t_k`, or what the drives report they applied). At a held
+//! measurement the regressors `Y_M(θ_k, θ̇_k)`, `Y_N`, `Y_Ṁ` are constant, and
+//! the state `[φ̂, R = Γ⁻¹, P, τ_f]` of [`selfmotion_estimation::StateLayout`]
+//! moves as follows.
+//!
+//! - **Filters, exact.** `Ṗ = −α(P + Y_M) − Y_Ṁ + Y_N` (eq. 31, ERRATA E2)
+//!   and `τ̇_f = −α τ_f + α τ_a` (32) are linear with constant coefficients,
+//!   so `x(t_k + h) = x(t_k) + ((1 − e^{−αh})/α) ẋ(t_k)` for both: no
+//!   discretization error, stable for every `h`.
+//! - **Information matrix, explicit Euler.** `R_{k+1} = R_k + h Ṙ_k`
+//!   with `Ṙ_k = (1 − c) W_kᵀ W_k` (47, scaled by the projection's weight
+//!   `c`; `0` for the gradient law), `W_k = M̂_k⁻¹ Y_f,k`. The increment is
+//!   positive semidefinite, so `R` stays symmetric positive definite for
+//!   every `h`.
+//! - **Estimate, linearly implicit Euler.** With `W` held at `W_k`, the
+//!   update (46) `φ̂̇ = Γ Wᵀ (b − W φ̂)` (`z = b − W φ̂`, `b = M̂⁻¹ τ_f`) is
+//!   linear in `φ̂`; its backward-Euler step is
+//!   `φ̂_{k+1} = φ̂_k + h A⁻¹ R_k φ̂̇_k` with
+//!   `A = R_k + h (1 − c) W_kᵀ W_k` (`= R_{k+1}` for least squares, where this
+//!   is recursive least squares in information form, `R_{k+1} φ̂_{k+1} =
+//!   R_k φ̂_k + h W_kᵀ b_k`). `R_k φ̂̇_k` is `W_kᵀ z_k` when the projection is
+//!   inactive and carries its correction when it acts (`c = 1`, `A = R_k`:
+//!   the projected explicit step).
+//!
+//! **The admissible set.** A discrete step can cross the projection's
+//! boundary layer in one period (the continuous projection removes the
+//! outward part of the rate only as `φ̂` reaches the boundary). So a step
+//! that would leave `S = {h(φ̂) ≥ 0}` is cut back along itself to the
+//! boundary: `φ̂_{k+1} = φ̂_k + λ Δ` with the largest `λ ∈ [0, 1]` found by
+//! [`BISECTIONS`] bisections of `h` (`S` is convex and `φ̂_k ∈ S`), and
+//! `φ̂` never leaves `S`. Counted by [`crate::SampledController::boundary_cuts`].
+//!
+//! **Order and stability.** First order in `h` (the estimate and `R`; the
+//! filters are exact). For a held `W` and exact data `b = W φ` the parameter
+//! error obeys `φ̃_{k+1} = A⁻¹ R_k φ̃_k`, whose eigenvalues lie in `(0, 1]` for
+//! every `h > 0`: unconditionally stable, where an explicit step of (46) is
+//! stable only for `h ‖Γ‖ ‖W‖² < 2`, the stiffness that forced the Panda demo
+//! to `Γ(t0) = 0.02·I` under an adaptive integrator (issue 16). The Lyapunov
+//! balance (C3) holds per step to second order:
+//! `V₁,k − V₁,k+1 = ½ h |z_k|² − ½ h² φ̃_kᵀ Ṙ_k A⁻¹ Ṙ_k φ̃_k` with exact data.
+//!
+//! **Departure from the paper**, which is continuous-time: the estimate's
+//! weight `M̂⁻¹` and `W` are held over the period (evaluated at `φ̂_k`, `θ_k`).
+
+use crate::SampledError;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Col, ColRef, Mat, MatRef, Par};
+use selfmotion_estimation::{AdmissibleSet, StateLayout, Update};
+
+/// Bisections of a step cut back to the admissible set's boundary: `λ` to
+/// `2⁻³⁰ ≈ 1e-9` of the step.
+pub const BISECTIONS: usize = 30;
+use selfmotion_model::dense::gemv;
+
+/// What one period's advance needs from the controller evaluation at its
+/// start, copied so that a later failed evaluation cannot change it.
+#[derive(Debug)]
+pub(crate) struct PeriodStart {
+    /// The state's time derivative at `t_k` (layout of the estimator); its
+    /// `τ_f` part is not used (the applied torque is known only later).
+    pub(crate) rate: Vec<f64>,
+    /// `W_k = M̂_k⁻¹ Y_f,k` (n×p).
+    pub(crate) weighted_regressor: Mat<f64>,
+    /// The projection's boundary-layer weight `c_k ∈ [0, 1]`.
+    pub(crate) projection_weight: f64,
+}
+
+impl PeriodStart {
+    pub(crate) fn new(layout: StateLayout, n: usize, p: usize) -> Self {
+        Self {
+            rate: vec![0.0; layout.dim()],
+            weighted_regressor: Mat::zeros(n, p),
+            projection_weight: 0.0,
+        }
+    }
+}
+
+/// Buffers of the discrete update, allocated once.
+pub(crate) struct DiscreteUpdate {
+    layout: StateLayout,
+    alpha: f64,
+    update: Update,
+    /// `A = R_k + h (1 − c) WᵀW`, then its Cholesky factor (p×p).
+    system: Mat<f64>,
+    /// `R_k φ̂̇_k`, then `A⁻¹ R_k φ̂̇_k` (p).
+    step: Col<f64>,
+    llt_buf: MemBuffer,
+    /// The controller's admissible set (own buffers) and a candidate `φ̂`.
+    set: AdmissibleSet,
+    candidate: Col<f64>,
+    /// Steps cut back to the boundary so far.
+    cuts: u64,
+}
+
+impl DiscreteUpdate {
+    pub(crate) fn new(
+        layout: StateLayout,
+        p: usize,
+        alpha: f64,
+        update: Update,
+        set: AdmissibleSet,
+    ) -> Self {
+        let req = llt::factor::cholesky_in_place_scratch::<f64>(p, Par::Seq, Default::default())
+            .or(llt::solve::solve_in_place_scratch::<f64>(p, 1, Par::Seq));
+        Self {
+            layout,
+            alpha,
+            update,
+            system: Mat::zeros(p, p),
+            step: Col::zeros(p),
+            llt_buf: MemBuffer::new(req),
+            set,
+            candidate: Col::zeros(p),
+            cuts: 0,
+        }
+    }
+
+    /// Steps cut back to the admissible set's boundary so far.
+    pub(crate) fn cuts(&self) -> u64 {
+        self.cuts
+    }
+
+    /// Whether `φ̂_k + λ h step` lies in the admissible set (`h ≥ 0`; a `φ̂`
+    /// where `h` is undefined is outside).
+    fn inside(&mut self, phi_k: &[f64], scale: f64) -> bool {
+        for (i, &value) in phi_k.iter().enumerate() {
+            self.candidate[i] = value + scale * self.step[i];
+        }
+        self.set
+            .evaluate(self.candidate.as_ref())
+            .is_ok_and(|h| h >= 0.0)
+    }
+
+    /// Writes into `next` the state a period of `h` seconds after `state`
+    /// (both of the estimator's layout), from the evaluation `start` at the
+    /// period's start and the torque `applied` (n, N·m) held over it (module
+    /// docs). Allocates nothing.
+    ///
+    /// # Errors
+    /// [`SampledError::UpdateNotPositiveDefinite`] if `A` is not numerically
+    /// positive definite; [`SampledError::NonFiniteState`] if the new state is
+    /// not finite (`next` is then unspecified).
+    pub(crate) fn advance(
+        &mut self,
+        state: &[f64],
+        start: &PeriodStart,
+        h: f64,
+        applied: ColRef<'_, f64>,
+        next: &mut [f64],
+    ) -> Result<(), SampledError> {
+        let l = self.layout;
+        let p = l.parameters().len();
+        let rate = &start.rate;
+        // Filters: x + ((1 − e^{−αh})/α) ẋ, exact at the held measurement.
+        let decay = (-self.alpha * h).exp_m1();
+        let gain = -decay / self.alpha;
+        for i in l.filter() {
+            next[i] = state[i] + gain * rate[i];
+        }
+        for (k, i) in l.filtered_torque().enumerate() {
+            next[i] = applied[k] + (state[i] - applied[k]) * (1.0 + decay);
+        }
+        // R_{k+1} = R_k + h Ṙ_k, and A.
+        let info = l.information();
+        let r_k = MatRef::from_column_major_slice(&state[info.clone()], p, p);
+        for (idx, i) in info.clone().enumerate() {
+            next[i] = state[i] + h * rate[i];
+            self.system[(idx % p.max(1), idx / p.max(1))] = next[i];
+        }
+        if self.update == Update::Gradient {
+            let w = start.weighted_regressor.as_ref();
+            matmul(
+                self.system.as_mut(),
+                Accum::Add,
+                w.transpose(),
+                w,
+                h * (1.0 - start.projection_weight),
+                Par::Seq,
+            );
+        }
+        // φ̂_{k+1} = φ̂_k + h A⁻¹ R_k φ̂̇_k.
+        let phi_rate = ColRef::from_slice(&rate[l.parameters()]);
+        gemv(self.step.as_mut(), 0.0, r_k, phi_rate, 1.0).map_err(crate::ControlError::from)?;
+        llt::factor::cholesky_in_place(
+            self.system.as_mut(),
+            Default::default(),
+            Par::Seq,
+            MemStack::new(&mut self.llt_buf),
+            Default::default(),
+        )
+        .map_err(|e| match e {
+            llt::factor::LltError::NonPositivePivot { index } => {
+                SampledError::UpdateNotPositiveDefinite { pivot: index }
+            }
+        })?;
+        llt::solve::solve_in_place(
+            self.system.as_ref(),
+            self.step.as_mut().as_mat_mut(),
+            Par::Seq,
+            MemStack::new(&mut self.llt_buf),
+        );
+        let phi_k = &state[l.parameters()];
+        let mut lambda = 1.0;
+        if !self.inside(phi_k, h) {
+            let (mut inside, mut outside) = (0.0, 1.0);
+            for _ in 0..BISECTIONS {
+                let mid = 0.5 * (inside + outside);
+                if self.inside(phi_k, mid * h) {
+                    inside = mid;
+                } else {
+                    outside = mid;
+                }
+            }
+            lambda = inside;
+            self.cuts += 1;
+        }
+        for (k, i) in l.parameters().enumerate() {
+            next[i] = state[i] + lambda * h * self.step[k];
+        }
+        if let Some(index) = next.iter().position(|v| !v.is_finite()) {
+            return Err(SampledError::NonFiniteState {
+                index,
+                value: next[index],
+            });
+        }
+        Ok(())
+    }
+}
