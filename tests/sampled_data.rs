@@ -1,8 +1,9 @@
-//! The sampled-data loop ([`simulate_sampled`]): the controller runs at a
-//! fixed period with its torque held (zero-order hold) and its own states
-//! advanced over each period by the same `Controller::step`. As the period
-//! shrinks it converges to the continuous loop at first order, and the filter
-//! identity (A3), exact in continuous time, holds to O(period).
+//! The sampled-data loop ([`simulate_sampled`]): the model plant driven by
+//! the deployment API (`SampledController`) at a fixed period, the torque
+//! held (zero-order hold) and the controller's own states advanced over each
+//! period by its discrete update. As the period shrinks it converges to the
+//! continuous loop at first order, and the filter identity (A3), exact in
+//! continuous time, holds to O(period).
 //!
 //! The joint paths are compared until the projection first acts in the
 //! continuous run (t ≈ 0.45 s from 0.9 φ): from there the least-squares
@@ -15,8 +16,40 @@
 mod closed_loop_common;
 
 use closed_loop_common as common;
+use selfmotion::control::JointLimits;
+use selfmotion::kinematics::PlanarTaskMap;
+use selfmotion::model::PaperArm;
 use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop};
-use selfmotion::sim::{MeasurementNoise, Recording, simulate, simulate_sampled};
+use selfmotion::sim::{
+    LoopError, MeasurementNoise, ModelPlant, PaperTrajectory, SampledParts, SampledRecording,
+    SimError, Table, simulate, simulate_sampled,
+};
+
+type PaperParts = SampledParts<PaperArm, PaperArm, PlanarTaskMap, JointLimits, PaperTrajectory>;
+type Run = SampledRecording<SimError<LoopError>>;
+
+/// The paper's loop (from `options()`) taken apart for a sampled-data run at t = 0.
+fn paper_parts() -> PaperParts {
+    let (closed_loop, y0) = paper_loop(&options()).unwrap();
+    closed_loop
+        .into_sampled(0.0, &y0, common::options())
+        .unwrap()
+}
+
+/// A sampled run of `parts` to `t1` at `period` (s), recording the
+/// diagnostics, and how many steps the controller cut to the set's boundary.
+fn run_parts(mut parts: PaperParts, t1: f64, period: f64) -> (Run, u64) {
+    let run = simulate_sampled(
+        &mut parts.plant,
+        &mut parts.controller,
+        &parts.trajectory,
+        t1,
+        period,
+        Some(parts.truth.as_ref()),
+    )
+    .unwrap();
+    (run, parts.controller.boundary_cuts())
+}
 
 const T1: f64 = 1.0;
 /// The comparison instants (s): every 0.1 s.
@@ -29,10 +62,10 @@ fn options() -> PaperOptions {
     }
 }
 
-/// θ at the multiples of [`EVERY`] in `recording` (rows at those times).
-fn theta_at_checkpoints(recording: &Recording) -> Vec<(f64, Vec<f64>)> {
-    let t = common::column(&recording.table, "t");
-    let theta = common::vectors(&recording.table, "theta", 3);
+/// θ at the multiples of [`EVERY`] in `table` (rows at those times).
+fn theta_at_checkpoints(table: &Table) -> Vec<(f64, Vec<f64>)> {
+    let t = common::column(table, "t");
+    let theta = common::vectors(table, "theta", 3);
     t.iter()
         .zip(theta)
         .filter(|(t, _)| {
@@ -75,26 +108,32 @@ fn sampled_loop_converges_to_the_continuous_loop_at_first_order() {
     let within = |rows: Vec<(f64, Vec<f64>)>| -> Vec<(f64, Vec<f64>)> {
         rows.into_iter().filter(|(t, _)| *t < window).collect()
     };
-    let reference = within(theta_at_checkpoints(&reference));
+    let reference = within(theta_at_checkpoints(&reference.table));
     let mut errors = Vec::new();
     let mut filter = Vec::new();
     for period in [2e-3, 1e-3, 5e-4] {
-        let (mut sampled, y0) = paper_loop(&options()).unwrap();
-        let run = simulate_sampled(&mut sampled, &y0, 0.0, T1, period, common::options()).unwrap();
+        let (run, cuts) = run_parts(paper_parts(), T1, period);
         assert!(run.completed(), "period {period}: {:?}", run.failure);
         let rows = common::column(&run.table, "t").len();
         assert_eq!(rows, (T1 / period).round() as usize + 1);
-        let error = distance(&within(theta_at_checkpoints(&run)), &reference);
-        let a3 = common::column(&run.table, "filter_identity")
-            .into_iter()
-            .fold(0.0, f64::max);
+        let error = distance(&within(theta_at_checkpoints(&run.table)), &reference);
+        let a3_all = common::column(&run.table, "filter_identity");
+        let a3 = common::column(&run.table, "t")
+            .iter()
+            .zip(&a3_all)
+            .filter(|(t, _)| **t < window)
+            .fold(0.0_f64, |acc, (_, r)| acc.max(*r));
+        let a3_all = a3_all.into_iter().fold(0.0, f64::max);
         eprintln!(
-            "period {period:e} s: max over t < {window:.2} s of |θ − θ_continuous| = {error:.3e} rad; max over [0, {T1}] s of |τ_f − Y_f φ| = {a3:.3e}"
+            "period {period:e} s: over t < {window:.2} s max |θ − θ_continuous| = {error:.3e} rad, max |τ_f − Y_f φ| = {a3:.3e}; over [0, {T1}] s max |τ_f − Y_f φ| = {a3_all:.3e}; steps cut to the set's boundary: {}",
+            cuts
         );
         errors.push(error);
         filter.push(a3);
     }
-    // Halving the period halves both (first order), within ±25 %.
+    // Halving the period halves both (first order), within ±25 %, until the
+    // projection first acts (after it, the cut steps on the boundary make
+    // (A3) bursty: measured max over [0, 1] s 2.5e-3, 8.4e-3, 2.2e-3).
     for pair in [errors.as_slice(), filter.as_slice()] {
         for w in pair.windows(2) {
             let ratio = w[0] / w[1];
@@ -105,12 +144,46 @@ fn sampled_loop_converges_to_the_continuous_loop_at_first_order() {
 
 #[test]
 fn bad_periods_are_errors() {
-    let (mut sampled, y0) = paper_loop(&options()).unwrap();
-    for period in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
-        assert!(simulate_sampled(&mut sampled, &y0, 0.0, 1.0, period, common::options()).is_err());
+    let mut parts = paper_parts();
+    let mut run = |t1: f64, period: f64, truth: &[f64]| {
+        simulate_sampled(
+            &mut parts.plant,
+            &mut parts.controller,
+            &parts.trajectory,
+            t1,
+            period,
+            Some(faer::ColRef::from_slice(truth)),
+        )
+        .map(|_| ())
+    };
+    let truth = paper_parts().truth.iter().copied().collect::<Vec<_>>();
+    for period in [0.0, -1e-3, f64::NAN, f64::INFINITY, 1e-300] {
+        assert!(matches!(
+            run(1.0, period, &truth),
+            Err(SimError::InvalidSampleInterval { .. })
+        ));
     }
-    assert!(simulate_sampled(&mut sampled, &y0[1..], 0.0, 1.0, 1e-3, common::options()).is_err());
-    assert!(simulate_sampled(&mut sampled, &y0, 1.0, 1.0, 1e-3, common::options()).is_err());
+    assert!(matches!(
+        run(1.0, 1e-3, &truth[1..]),
+        Err(SimError::Dimension { what: "truth", .. })
+    ));
+    for t1 in [0.0, -1.0, f64::NAN] {
+        assert!(matches!(
+            run(t1, 1e-3, &truth),
+            Err(SimError::InvalidTimeSpan { .. })
+        ));
+    }
+    assert!(matches!(
+        ModelPlant::new(
+            PaperArm,
+            paper_parts().truth.as_ref(),
+            0.0,
+            &[0.5, 0.5],
+            &[0.0; 3],
+            common::options()
+        ),
+        Err(SimError::Dimension { what: "theta0", .. })
+    ));
 }
 
 /// Measurement noise on the samples: zero noise is no noise, bit for bit; a
@@ -120,12 +193,12 @@ fn bad_periods_are_errors() {
 #[test]
 fn measurement_noise_is_reproducible_and_felt() {
     let run = |noise: Option<MeasurementNoise>| {
-        let (sampled, y0) = paper_loop(&options()).unwrap();
-        let mut sampled = match noise {
-            Some(noise) => sampled.with_measurement_noise(noise).unwrap(),
-            None => sampled,
-        };
-        let run = simulate_sampled(&mut sampled, &y0, 0.0, 0.5, 1e-3, common::options()).unwrap();
+        let mut parts = paper_parts();
+        if let Some(noise) = noise {
+            parts.plant = parts.plant.with_measurement_noise(noise).unwrap();
+            assert_eq!(parts.plant.measurement_noise(), Some(noise));
+        }
+        let (run, _) = run_parts(parts, 0.5, 1e-3);
         assert!(run.completed(), "{noise:?}: {:?}", run.failure);
         run
     };
@@ -144,7 +217,7 @@ fn measurement_noise_is_reproducible_and_felt() {
     let other = run(noise(1e-4, 8));
     assert_eq!(a.table.rows(), again.table.rows());
     assert_ne!(a.table.rows(), other.table.rows());
-    let a3 = |r: &Recording| {
+    let a3 = |r: &Run| {
         common::column(&r.table, "filter_identity")
             .into_iter()
             .fold(0.0, f64::max)
@@ -161,7 +234,7 @@ fn measurement_noise_is_reproducible_and_felt() {
     // (measured: 11.5× for 10× the noise).
     let excess = (a3(&louder) - a3(&clean)) / (a3(&a) - a3(&clean));
     assert!((5.0..=20.0).contains(&excess), "excess ratio {excess}");
-    let error = |r: &Recording| {
+    let error = |r: &Run| {
         let e = common::vectors(&r.table, "e", 2);
         e.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max)
     };
@@ -175,12 +248,14 @@ fn measurement_noise_is_reproducible_and_felt() {
 #[test]
 fn bad_noise_is_an_error() {
     for (theta, dtheta) in [(-1e-3, 0.0), (0.0, f64::NAN), (f64::INFINITY, 0.0)] {
-        let (sampled, _) = paper_loop(&options()).unwrap();
         let noise = MeasurementNoise {
             theta,
             dtheta,
             seed: 1,
         };
-        assert!(sampled.with_measurement_noise(noise).is_err());
+        assert!(matches!(
+            paper_parts().plant.with_measurement_noise(noise),
+            Err(LoopError::InvalidSetting { .. })
+        ));
     }
 }

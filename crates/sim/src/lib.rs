@@ -57,10 +57,13 @@ pub mod chain_scenario;
 pub mod closed_loop;
 pub mod error;
 pub mod feasibility;
+mod forward_dynamics;
 pub mod ode;
 pub mod paper;
+mod plant;
 pub mod record;
 pub mod run;
+mod sampled;
 pub mod scenario;
 pub mod trajectory;
 
@@ -68,13 +71,18 @@ pub use chain_scenario::{
     ChainEstimate, ChainLoop, ChainScenario, ChainScenarioError, ChainSetup, Curve, CurveShape,
     RobotSource,
 };
-pub use closed_loop::{ClosedLoop, LoopError, LoopLayout, MeasurementNoise};
+pub use closed_loop::{ClosedLoop, LoopError, LoopLayout};
 pub use error::SimError;
 pub use ode::{
     Control, Dopri5, Dopri5Options, Integrator, OdeSystem, Outcome, Output, Rk4, Stats,
     StepController,
 };
+pub use plant::{MeasurementNoise, ModelPlant, Plant, PlantState};
 pub use record::{Table, column_names};
-pub use run::{Recording, simulate, simulate_sampled};
+pub use run::{Recording, simulate};
+pub use sampled::{
+    MAX_PERIODS, SampledFailure, SampledParts, SampledRecording, sampled_column_names,
+    simulate_sampled,
+};
 pub use scenario::{PlanarLoop, PlanarScenario};
 pub use trajectory::{CubicSpline, PaperTrajectory, SineTerm, SplineEnds, SumOfSines, Trajectory};
