@@ -132,8 +132,8 @@ fn sampled_loop_converges_to_the_continuous_loop_at_first_order() {
         filter.push(a3);
     }
     // Halving the period halves both (first order), within ±25 %, until the
-    // projection first acts (after it, the cut steps on the boundary make
-    // (A3) bursty: measured max over [0, 1] s 2.5e-3, 8.4e-3, 2.2e-3).
+    // projection first acts (after it, the steps cut to the boundary make
+    // (A3) bursty: measured max over [0, 1] s 2.5e-3, 2.6e-3, 3.4e-3).
     for pair in [errors.as_slice(), filter.as_slice()] {
         for w in pair.windows(2) {
             let ratio = w[0] / w[1];

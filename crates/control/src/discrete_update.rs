@@ -20,13 +20,14 @@
 //!   every `h`.
 //! - **Estimate, linearly implicit Euler.** With `W` held at `W_k`, the
 //!   update (46) `φ̂̇ = Γ Wᵀ (b − W φ̂)` (`z = b − W φ̂`, `b = M̂⁻¹ τ_f`) is
-//!   linear in `φ̂`; its backward-Euler step is
-//!   `φ̂_{k+1} = φ̂_k + h A⁻¹ R_k φ̂̇_k` with
+//!   linear in `φ̂`; its backward-Euler step is `δ = h A⁻¹ W_kᵀ z_k` with
 //!   `A = R_k + h (1 − c) W_kᵀ W_k` (`= R_{k+1}` for least squares, where this
 //!   is recursive least squares in information form, `R_{k+1} φ̂_{k+1} =
-//!   R_k φ̂_k + h W_kᵀ b_k`). `R_k φ̂̇_k` is `W_kᵀ z_k` when the projection is
-//!   inactive and carries its correction when it acts (`c = 1`, `A = R_k`:
-//!   the projected explicit step).
+//!   R_k φ̂_k + h W_kᵀ b_k`). The projection of Remark 4 acts on it as on the
+//!   continuous rate, with the step's metric `A⁻¹` in place of `Γ`: when
+//!   `c > 0` and `∇hᵀδ < 0`, `δ ← δ − c (∇hᵀδ / ∇hᵀA⁻¹∇h) A⁻¹∇h` (`∇h` at
+//!   `φ̂_k`), so that at `c = 1` the step is tangent to the boundary. Then
+//!   `φ̂_{k+1} = φ̂_k + δ`.
 //!
 //! **The admissible set.** A discrete step can cross the projection's
 //! boundary layer in one period (the continuous projection removes the
@@ -47,12 +48,22 @@
 //!
 //! **Departure from the paper**, which is continuous-time: the estimate's
 //! weight `M̂⁻¹` and `W` are held over the period (evaluated at `φ̂_k`, `θ_k`).
+//!
+//! **Known limit.** The torque's `u2` (35) still uses the continuous-time
+//! rate `φ̂̇` of [`crate::Controller::step`], while `φ̂` moves by the
+//! implicit (and possibly cut) step `δ/h`; the two agree where the
+//! estimator is not stiff (the paper's arm: the sampled loop converges to
+//! the continuous one at first order), but not on the Panda's boundary
+//! layer, where the estimate's stiff directions make them differ: its
+//! sampled loop diverges at t ≈ 0.40 s at every period from 0.1 to 1 ms
+//! from `Γ(t0) = 0.02·I` (measured), and at 0.10 s from `Γ(t0) = I`. A `u2`
+//! built from the discrete step is the consistent form (not done).
 
 use crate::SampledError;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt;
 use faer::linalg::matmul::matmul;
-use faer::{Accum, Col, ColRef, Mat, MatRef, Par};
+use faer::{Accum, Col, ColRef, Mat, Par};
 use selfmotion_estimation::{AdmissibleSet, StateLayout, Update};
 
 /// Bisections of a step cut back to the admissible set's boundary: `λ` to
@@ -71,6 +82,10 @@ pub(crate) struct PeriodStart {
     pub(crate) weighted_regressor: Mat<f64>,
     /// The projection's boundary-layer weight `c_k ∈ [0, 1]`.
     pub(crate) projection_weight: f64,
+    /// The prediction error `z_k` (n).
+    pub(crate) prediction_error: Col<f64>,
+    /// `∇h(φ̂_k)` (p) of the admissible set.
+    pub(crate) constraint_gradient: Col<f64>,
 }
 
 impl PeriodStart {
@@ -79,6 +94,8 @@ impl PeriodStart {
             rate: vec![0.0; layout.dim()],
             weighted_regressor: Mat::zeros(n, p),
             projection_weight: 0.0,
+            prediction_error: Col::zeros(n),
+            constraint_gradient: Col::zeros(p),
         }
     }
 }
@@ -90,8 +107,10 @@ pub(crate) struct DiscreteUpdate {
     update: Update,
     /// `A = R_k + h (1 − c) WᵀW`, then its Cholesky factor (p×p).
     system: Mat<f64>,
-    /// `R_k φ̂̇_k`, then `A⁻¹ R_k φ̂̇_k` (p).
+    /// `W_kᵀ z_k`, then `δ / h` (p).
     step: Col<f64>,
+    /// `A⁻¹ ∇h` (p).
+    gradient_step: Col<f64>,
     llt_buf: MemBuffer,
     /// The controller's admissible set (own buffers) and a candidate `φ̂`.
     set: AdmissibleSet,
@@ -116,6 +135,7 @@ impl DiscreteUpdate {
             update,
             system: Mat::zeros(p, p),
             step: Col::zeros(p),
+            gradient_step: Col::zeros(p),
             llt_buf: MemBuffer::new(req),
             set,
             candidate: Col::zeros(p),
@@ -170,7 +190,6 @@ impl DiscreteUpdate {
         }
         // R_{k+1} = R_k + h Ṙ_k, and A.
         let info = l.information();
-        let r_k = MatRef::from_column_major_slice(&state[info.clone()], p, p);
         for (idx, i) in info.clone().enumerate() {
             next[i] = state[i] + h * rate[i];
             self.system[(idx % p.max(1), idx / p.max(1))] = next[i];
@@ -186,9 +205,16 @@ impl DiscreteUpdate {
                 Par::Seq,
             );
         }
-        // φ̂_{k+1} = φ̂_k + h A⁻¹ R_k φ̂̇_k.
-        let phi_rate = ColRef::from_slice(&rate[l.parameters()]);
-        gemv(self.step.as_mut(), 0.0, r_k, phi_rate, 1.0).map_err(crate::ControlError::from)?;
+        // δ = h A⁻¹ W_kᵀ z_k, projected in the metric A⁻¹.
+        let w = start.weighted_regressor.as_ref();
+        gemv(
+            self.step.as_mut(),
+            0.0,
+            w.transpose(),
+            start.prediction_error.as_ref(),
+            1.0,
+        )
+        .map_err(crate::ControlError::from)?;
         llt::factor::cholesky_in_place(
             self.system.as_mut(),
             Default::default(),
@@ -207,6 +233,25 @@ impl DiscreteUpdate {
             Par::Seq,
             MemStack::new(&mut self.llt_buf),
         );
+        let c = start.projection_weight;
+        let grad = start.constraint_gradient.as_ref();
+        let outward = dot(grad, self.step.as_ref());
+        if c > 0.0 && outward < 0.0 {
+            self.gradient_step.copy_from(grad);
+            llt::solve::solve_in_place(
+                self.system.as_ref(),
+                self.gradient_step.as_mut().as_mat_mut(),
+                Par::Seq,
+                MemStack::new(&mut self.llt_buf),
+            );
+            let curvature = dot(grad, self.gradient_step.as_ref());
+            if curvature > 0.0 {
+                let scale = c * outward / curvature;
+                for i in 0..p {
+                    self.step[i] -= scale * self.gradient_step[i];
+                }
+            }
+        }
         let phi_k = &state[l.parameters()];
         let mut lambda = 1.0;
         if !self.inside(phi_k, h) {
@@ -233,4 +278,9 @@ impl DiscreteUpdate {
         }
         Ok(())
     }
+}
+
+/// `aᵀ b`.
+fn dot(a: ColRef<'_, f64>, b: ColRef<'_, f64>) -> f64 {
+    (0..a.nrows()).map(|i| a[i] * b[i]).sum()
 }

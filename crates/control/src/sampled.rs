@@ -235,6 +235,12 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> SampledController<D, T, S> {
             .weighted_regressor
             .copy_from(estimator.weighted_regressor());
         self.start.projection_weight = estimator.projection_weight();
+        self.start
+            .prediction_error
+            .copy_from(estimator.prediction_error());
+        self.start
+            .constraint_gradient
+            .copy_from(estimator.admissible_set().gradient());
         self.torque.copy_from(self.controller.torque());
         self.last_time = Some(t);
         Ok(self.torque.as_ref())
