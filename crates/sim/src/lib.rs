@@ -62,11 +62,14 @@ mod chain_scenario;
 mod closed_loop;
 mod error;
 pub mod feasibility;
+mod forward_dynamics;
 mod ode;
 pub mod paper;
 mod planar_scenario;
+mod plant;
 mod record;
 mod run;
+mod sampled;
 mod trajectory;
 
 pub use assembly::{InitialEstimate, ScenarioError};
@@ -74,13 +77,18 @@ pub use chain_scenario::{
     ChainEstimate, ChainLoop, ChainScenario, ChainScenarioError, ChainSetup, Curve, CurveShape,
     RobotSource,
 };
-pub use closed_loop::{ClosedLoop, LoopError, LoopLayout, MeasurementNoise};
+pub use closed_loop::{ClosedLoop, LoopError, LoopLayout};
 pub use error::SimError;
 pub use ode::{
     Control, Dopri5, Dopri5Options, Integrator, MIN_RTOL, OdeSystem, Outcome, Output, Rk4, Stats,
     StepController,
 };
 pub use planar_scenario::{PlanarLoop, PlanarScenario};
+pub use plant::{MeasurementNoise, ModelPlant, Plant, PlantState};
 pub use record::{MAX_RECORDED_VALUES, Table, column_names, recording_samples};
-pub use run::{Recording, simulate, simulate_sampled};
+pub use run::{Recording, simulate};
+pub use sampled::{
+    MAX_PERIODS, SampledFailure, SampledParts, SampledRecording, sampled_column_names,
+    simulate_sampled,
+};
 pub use trajectory::{CubicSpline, PaperTrajectory, SineTerm, SplineEnds, SumOfSines, Trajectory};
