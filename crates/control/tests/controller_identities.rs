@@ -55,7 +55,16 @@ fn gains() -> impl Strategy<Value = Gains> {
         0.0..3.0f64,
     )
         .prop_map(|(alpha, s1, s2, k_n, k_y, k_s)| {
-            Gains::new(alpha, s1, s2, k_n, k_y, k_s, 1e-3).unwrap()
+            Gains::builder()
+                .alpha(alpha)
+                .sigma1(s1)
+                .sigma2(s2)
+                .k_n(k_n)
+                .k_y(k_y)
+                .k_s(k_s)
+                .delta(1e-3)
+                .build()
+                .unwrap()
         })
 }
 
@@ -209,7 +218,7 @@ fn check_step<D: Dynamics, T: TaskMap, S: SubTask>(
         0.0,
         "dstate phi",
     );
-    let tau_f_rate = (&dense.tau - &tau_f) * input.gains.alpha;
+    let tau_f_rate = (&dense.tau - &tau_f) * input.gains.alpha();
     assert_col_close(
         &col(&dstate[layout.filtered_torque()]),
         &tau_f_rate,
@@ -227,7 +236,7 @@ fn check_sub_task_off<D: Dynamics, T: TaskMap, S: SubTask>(
     input: &Input,
 ) -> Result<(), TestCaseError> {
     let (n, p) = (ctl.dof(), ctl.num_parameters());
-    prop_assert_eq!(ctl.gains().k_s, 0.0);
+    prop_assert_eq!(ctl.gains().k_s(), 0.0);
     let theta = col(&input.theta);
     let dtheta = col(&input.dtheta);
     let reference = OwnedReference::new(&input.x_d, &input.dx_d, &input.ddx_d);
@@ -254,7 +263,7 @@ fn check_sub_task_off<D: Dynamics, T: TaskMap, S: SubTask>(
     let (d, red, g) = (ctl.diagnostics(), ctl.redundancy(), ctl.gains());
     let proj = red.null_space_projector();
     let de_n = -(proj * &dtheta);
-    let phi_n = proj * (&d.p * g.k_n + &d.z) + red.j_phi() * (&dtheta + &d.z * (1.0 / g.alpha));
+    let phi_n = proj * (&d.p * g.k_n() + &d.z) + red.j_phi() * (&dtheta + &d.z * (1.0 / g.alpha()));
     assert_col_close(&d.de_n, &de_n, TOL, "de_N with k_s = 0");
     assert_col_close(&d.phi_n, &phi_n, TOL, "phi_N with k_s = 0");
     Ok(())
@@ -324,20 +333,21 @@ proptest! {
         let c = |a: &Mat<f64>| a.col(0).to_owned();
         let (z, rate, mz, dg, pe, gmd) = (c(&z), c(&rate), c(&mz), c(&dg), c(&pe), c(&gmd));
 
+        let gains = Gains::builder().alpha(alpha).sigma2(sigma2).k_n(k_n).build().unwrap();
         let mut u_aux = Col::zeros(m);
-        auxiliary_input(J.as_ref(), Jdot.as_ref(), z.as_ref(), alpha, sigma2, u_aux.as_mut()).unwrap();
+        auxiliary_input(J.as_ref(), Jdot.as_ref(), z.as_ref(), &gains, u_aux.as_mut()).unwrap();
         let want = &J * &z * (1.0 - sigma2 / alpha) - &Jdot * &z * (1.0 / alpha);
         assert_col_close(&u_aux, &want, TOL, "u_aux (43)");
 
         let mut u2 = Col::zeros(n);
-        estimation_input(y_f.as_ref(), rate.as_ref(), mz.as_ref(), alpha, u2.as_mut()).unwrap();
+        estimation_input(y_f.as_ref(), rate.as_ref(), mz.as_ref(), &gains, u2.as_mut()).unwrap();
         let want = (&y_f * &rate + &mz) * (1.0 / alpha);
         assert_col_close(&u2, &want, TOL, "u2 (35)");
 
         let (mut work, mut phi_n) = (Col::zeros(n), Col::zeros(n));
         null_space_input(
             proj.as_ref(), j_phi.as_ref(), dg.as_ref(), pe.as_ref(), z.as_ref(),
-            gmd.as_ref(), k_n, alpha, work.as_mut(), phi_n.as_mut(),
+            gmd.as_ref(), &gains, work.as_mut(), phi_n.as_mut(),
         ).unwrap();
         let want = &proj * (&dg + &pe * k_n + &z) - &j_phi * (&gmd - &z * (1.0 / alpha));
         assert_col_close(&phi_n, &want, TOL, "phi_N (54, E4)");

@@ -60,18 +60,17 @@
 //! admits both the true and the halved estimate.
 
 use crate::EstimationError;
-use crate::small_spd;
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Col, ColMut, ColRef, Mat};
+use selfmotion_linalg::check::check_col;
+use selfmotion_linalg::{LinalgError, cholesky, dense};
 use selfmotion_model::InertiaCertificate;
-use selfmotion_model::check::check_col;
-use selfmotion_model::dense;
 
 /// Relative tolerance of the symmetry check on the certificate's matrices.
 const SYMMETRY_TOLERANCE: f64 = 1e-12;
 
 /// One block `B_k(φ) = Σᵢ φᵢ A_{k,i}` with its evaluation buffers.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct Block {
     /// The nonzero entries of the coefficient matrices, `(i, r, c, (A_{k,i})_rc)`,
     /// both triangles: a block depends on few parameters (one body's ten for a
@@ -99,8 +98,10 @@ struct Entry {
 /// constraint `h(φ) = (Σ_k tr B_k(φ)⁻¹)⁻¹ − μ ≤ min_k λ_min(B_k(φ)) − μ` with
 /// its gradient ([module docs](self)).
 ///
-/// Every buffer is allocated by [`AdmissibleSet::new`]; evaluations allocate nothing.
-#[derive(Debug)]
+/// Every buffer is allocated by [`AdmissibleSet::new`]; evaluations allocate
+/// nothing. A clone has its own buffers (a sampled-data controller keeps one
+/// to cut its discrete steps back to the set).
+#[derive(Debug, Clone)]
 pub struct AdmissibleSet {
     blocks: Vec<Block>,
     scale: f64,
@@ -241,8 +242,14 @@ impl AdmissibleSet {
             for e in &block.entries {
                 block.value[(e.row, e.col)] += phi[e.parameter] * e.value;
             }
-            small_spd::invert_in_place(block.value.as_mut(), block.work.as_mut())
-                .map_err(|pivot| EstimationError::BlockNotPositiveDefinite { block: k, pivot })?;
+            cholesky::invert_in_place(block.value.as_mut(), block.work.as_mut()).map_err(|e| {
+                match e {
+                    LinalgError::NotPositiveDefinite { pivot, .. } => {
+                        EstimationError::BlockNotPositiveDefinite { block: k, pivot }
+                    }
+                    e => e.into(),
+                }
+            })?;
             // B⁻² = B⁻ᵀB⁻¹, exactly symmetric.
             dense::gram(block.work.as_mut(), 1.0, block.value.as_ref())?;
             trace += (0..block.value.nrows())
