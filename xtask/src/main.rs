@@ -70,6 +70,14 @@ fn command_line_error(e: &clap::Error) -> ExitCode {
     }
 }
 
+/// The task a command line (program name first) parses to, or its one-line error.
+#[cfg(test)]
+fn parse_line(line: &str) -> Result<Task, String> {
+    Cli::try_parse_from(line.split_whitespace())
+        .map(|cli| cli.task)
+        .map_err(|e| one_line(&e))
+}
+
 /// The first line of clap's message (`error: …` naming the option), with a
 /// pointer to `--help` in place of its usage block.
 fn one_line(e: &clap::Error) -> String {

@@ -15,6 +15,16 @@
 //! (section 7, `ẋ_d = 0.05 [−sin(0.1t), cos(0.2t)]` in closed form),
 //! [`SumOfSines`] and [`CubicSpline`].
 //!
+//! # Closed loops, scenarios and recordings
+//! A [`ClosedLoop`] is the plant and the controller on one flat state, an
+//! [`OdeSystem`]; [`simulate`] integrates it into a [`Recording`] (a
+//! [`Table`] of named columns, [`column_names`], at most
+//! [`MAX_RECORDED_VALUES`] values, checked before anything is allocated).
+//! Ready-made loops: the paper's section 7 ([`paper::paper_loop`]), any
+//! planar arm ([`PlanarScenario`]) and any URDF chain ([`ChainScenario`]),
+//! each from an [`InitialEstimate`]. A [`Plant`] driven at a fixed period
+//! is [`simulate_sampled`].
+//!
 //! # Example
 //! A harmonic oscillator `q̈ = −q`, `y = [q, q̇]`, from `y(0) = [1, 0]`,
 //! sampled every 0.1 s; the exact solution is `q = cos t`.

@@ -75,17 +75,12 @@ fn parse_t1(s: &str) -> Result<f64, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Cli;
-    use clap::Parser;
+    use crate::Task;
 
     fn parse(s: &str) -> Result<DemoOptions, String> {
-        let line = format!("xtask demo {s}");
-        match Cli::try_parse_from(line.split_whitespace()) {
-            Ok(Cli {
-                task: crate::Task::Demo(a),
-            }) => Ok(a.resolve()),
-            Ok(other) => Err(format!("{other:?}")),
-            Err(e) => Err(crate::one_line(&e)),
+        match crate::parse_line(&format!("xtask demo {s}"))? {
+            Task::Demo(a) => Ok(a.resolve()),
+            other => Err(format!("{other:?}")),
         }
     }
 

@@ -163,17 +163,13 @@ fn parse_estimate(s: &str) -> Result<Estimate, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Cli;
+    use crate::{Cli, Task};
     use clap::Parser;
 
     fn parse(s: &str) -> Result<Options, String> {
-        let line = format!("xtask reproduce {s}");
-        match Cli::try_parse_from(line.split_whitespace()) {
-            Ok(Cli {
-                task: crate::Task::Reproduce(a),
-            }) => Ok(a.resolve()),
-            Ok(other) => Err(format!("{other:?}")),
-            Err(e) => Err(crate::one_line(&e)),
+        match crate::parse_line(&format!("xtask reproduce {s}"))? {
+            Task::Reproduce(a) => Ok(a.resolve()),
+            other => Err(format!("{other:?}")),
         }
     }
 
