@@ -27,9 +27,9 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Task {
-    /// The paper's simulation, figures and report (see `cargo xtask reproduce --help`)
+    /// The paper's simulation, figures and report
     Reproduce(reproduce::ReproduceArgs),
-    /// The 7-joint Panda end to end (see `cargo xtask demo --help`)
+    /// The 7-joint Panda end to end
     Demo(demo::DemoArgs),
 }
 

@@ -16,7 +16,7 @@ use thiserror::Error;
 pub enum SimError<E = Infallible> {
     /// A tolerance or a step-control setting is out of its range
     /// (for example `rtol < 0`, `safety ∉ (0, 1]`, `atol` NaN).
-    #[error("option {name} = {value} is invalid: {why}")]
+    #[error("option {name} = {value:?} is invalid: {why}")]
     InvalidOption {
         /// The option (for example `"rtol"`).
         name: &'static str,

@@ -76,7 +76,7 @@ pub struct ReproduceArgs {
     pub initial_estimate: Estimate,
     /// Integrator relative tolerance, in [2.2e-15, 0.01) (absolute tolerance
     /// 1e-3 * R)
-    #[arg(long, value_name = "R", default_value_t = 1e-9, value_parser = parse_rtol,
+    #[arg(long, value_name = "R", default_value = "1e-9", value_parser = parse_rtol,
           allow_hyphen_values = true)]
     pub rtol: f64,
     /// Only the [0, 40] s or the [0, 100] s window [default: both, from
