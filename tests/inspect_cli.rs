@@ -629,6 +629,12 @@ fn iiwa_with_friction() -> PathBuf {
     temp_file("inspect_iiwa_friction.urdf", &text)
 }
 
+/// `inspect` on the URDF at `path` with the tool `tool0`.
+fn iiwa_model(path: &std::path::Path) -> [&str; 5] {
+    let path = path.to_str().unwrap();
+    ["inspect", "--urdf", path, "--tool", "tool0"]
+}
+
 /// Runs a command that must succeed; its report and its stderr lines.
 fn inspect_with_warnings(args: &[&str]) -> (Value, Vec<String>) {
     let out = run(args);
@@ -650,13 +656,7 @@ const IIWA_STATE: [&str; 6] = [
 #[test]
 fn issue_12_coulomb_friction_is_read_into_phi_only_when_asked() {
     let path = iiwa_with_friction();
-    let model = [
-        "inspect",
-        "--urdf",
-        path.to_str().unwrap(),
-        "--tool",
-        "tool0",
-    ];
+    let model = iiwa_model(&path);
     let (plain, warnings) = inspect_with_warnings(&[&model[..], &IIWA_STATE].concat());
     assert_eq!(plain["p"].as_u64(), Some(77));
     // The root link's inertia and the dummy link are reported, not refused.
@@ -707,13 +707,7 @@ fn issue_12_coulomb_friction_is_read_into_phi_only_when_asked() {
 #[test]
 fn issue_12_lock_option_fixes_a_joint() {
     let path = iiwa_with_friction();
-    let model = [
-        "inspect",
-        "--urdf",
-        path.to_str().unwrap(),
-        "--tool",
-        "tool0",
-    ];
+    let model = iiwa_model(&path);
     let args = [
         &model[..],
         &[
