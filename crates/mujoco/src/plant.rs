@@ -4,9 +4,13 @@
 use crate::robot::JointAddress;
 use crate::settings::{check_each, check_len};
 use crate::{MujocoError, MujocoRobot, PlantSettings};
-use faer::{Col, Mat};
+use faer::{Col, ColRef, Mat};
 use mujoco_rs::mujoco_c::mjtWarning;
 use mujoco_rs::prelude::{MjData, MjModel};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use selfmotion_sim::{MeasurementNoise, Plant, PlantState};
 
 /// Number of MuJoCo warning kinds (`mjNWARNING`).
 const WARNINGS: usize = mjtWarning::mjNWARNING as usize;
@@ -64,6 +68,7 @@ pub struct MujocoPlant {
     constraint: Col<f64>,
     steps: u64,
     full_m: Vec<f64>,
+    noise: Option<(MeasurementNoise, ChaCha8Rng)>,
 }
 
 impl std::fmt::Debug for MujocoPlant {
@@ -109,24 +114,15 @@ impl MujocoPlant {
             constraint: Col::zeros(n),
             steps: 0,
             full_m: vec![0.0; n * n],
+            noise: None,
         };
         plant.set_state(theta0, dtheta0)?;
         Ok(plant)
     }
 
-    /// Number of joints `n`.
-    pub fn dof(&self) -> usize {
-        self.joints.len()
-    }
-
     /// The settings MuJoCo runs with.
     pub fn settings(&self) -> &PlantSettings {
         &self.settings
-    }
-
-    /// The plant's time (s).
-    pub fn time(&self) -> f64 {
-        self.t
     }
 
     /// The true joint positions `θ` (n; rad or m) at [`MujocoPlant::time`].
@@ -139,11 +135,25 @@ impl MujocoPlant {
         &self.dtheta
     }
 
-    /// The motor torque (n, N·m) applied over the last
-    /// [`MujocoPlant::apply`], averaged over its MuJoCo steps (MuJoCo's
-    /// `actuator_force`; constant over a period); zero before the first.
-    pub fn applied_torque(&self) -> &Col<f64> {
-        &self.applied
+    /// The same plant with Gaussian measurement noise: [`Plant::measure`]
+    /// returns `θ + n_θ`, `θ̇ + n_θ̇`, drawn anew at each call (joint by
+    /// joint, angle then rate) from a ChaCha8 generator seeded with
+    /// `noise.seed` (`rand_chacha`, the same numbers on every platform). The
+    /// true state ([`Plant::true_state`]) has no noise.
+    ///
+    /// # Errors
+    /// A standard deviation that is not finite and ≥ 0.
+    pub fn with_measurement_noise(mut self, noise: MeasurementNoise) -> Result<Self, MujocoError> {
+        let rule = "must be finite and >= 0";
+        check_each("theta noise", &[noise.theta], |v| v >= 0.0, rule)?;
+        check_each("dtheta noise", &[noise.dtheta], |v| v >= 0.0, rule)?;
+        self.noise = Some((noise, ChaCha8Rng::seed_from_u64(noise.seed)));
+        Ok(self)
+    }
+
+    /// The measurement noise, if any.
+    pub fn measurement_noise(&self) -> Option<MeasurementNoise> {
+        self.noise.as_ref().map(|(noise, _)| *noise)
     }
 
     /// The passive joint torque (n, N·m: damping) over the last period,
@@ -195,17 +205,25 @@ impl MujocoPlant {
         Ok(())
     }
 
-    /// Holds `torque` (n, N·m) on the motors for `period` seconds, a whole
-    /// number of MuJoCo timesteps, and moves the plant to `time() + period`.
-    ///
-    /// # Errors
-    /// A torque of the wrong length or not finite; a period that is not
-    /// finite, > 0 and within 1e-9 relative of a whole number of timesteps;
-    /// [`MujocoError::Warning`] and [`MujocoError::Diverged`] from a step.
-    pub fn apply(&mut self, torque: &[f64], period: f64) -> Result<(), MujocoError> {
+    /// Holds `torque` (n, N·m) on the motors for `period` seconds and moves
+    /// the plant to `time() + period` ([`Plant::apply`]).
+    fn hold(&mut self, torque: ColRef<'_, f64>, period: f64) -> Result<(), MujocoError> {
         let n = self.dof();
-        check_len("torque", torque, n)?;
-        check_each("torque", torque, |_| true, "must be finite")?;
+        if torque.nrows() != n {
+            return Err(MujocoError::Dimension {
+                what: "torque",
+                expected: n,
+                got: torque.nrows(),
+            });
+        }
+        if let Some(index) = (0..n).find(|&i| !torque[i].is_finite()) {
+            return Err(MujocoError::Invalid {
+                what: "torque",
+                index,
+                value: torque[index],
+                rule: "must be finite",
+            });
+        }
         let h = self.settings.timestep;
         check_each("period", &[period], |p| p > 0.0, "must be finite and > 0")?;
         let steps = (period / h).round();
@@ -218,8 +236,8 @@ impl MujocoPlant {
             });
         }
         let ctrl = self.data.ctrl_mut();
-        for (joint, &value) in self.joints.iter().zip(torque) {
-            ctrl[joint.actuator] = value;
+        for (i, joint) in self.joints.iter().enumerate() {
+            ctrl[joint.actuator] = torque[i];
         }
         self.applied.fill(0.0);
         self.passive.fill(0.0);
@@ -330,4 +348,61 @@ fn warning_name(k: usize) -> &'static str {
         "mjWARN_BADCTRL: bad ctrl",
     ];
     NAMES.get(k).copied().unwrap_or("unknown warning")
+}
+
+impl Plant for MujocoPlant {
+    type Error = MujocoError;
+
+    fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// The joint state at [`Plant::time`] from MuJoCo's `qpos`, `qvel`, plus
+    /// the measurement noise if any.
+    fn measure(&mut self, theta: &mut [f64], dtheta: &mut [f64]) -> Result<(), MujocoError> {
+        let n = self.dof();
+        check_len("theta", theta, n)?;
+        check_len("dtheta", dtheta, n)?;
+        theta.copy_from_slice(&self.theta);
+        dtheta.copy_from_slice(&self.dtheta);
+        if let Some((noise, rng)) = &mut self.noise {
+            for i in 0..n {
+                let (a, b): (f64, f64) = (StandardNormal.sample(rng), StandardNormal.sample(rng));
+                theta[i] += noise.theta * a;
+                dtheta[i] += noise.dtheta * b;
+            }
+        }
+        Ok(())
+    }
+
+    fn true_state(&self) -> PlantState<'_> {
+        PlantState {
+            t: self.t,
+            theta: &self.theta,
+            dtheta: &self.dtheta,
+        }
+    }
+
+    /// Holds `torque` (n, N·m) on the motors for `period` seconds, a whole
+    /// number of MuJoCo timesteps (`period / timestep` calls of `mj_step`),
+    /// and moves the plant to `time() + period`.
+    ///
+    /// # Errors
+    /// A torque of the wrong length or not finite; a period that is not
+    /// finite, > 0 and within 1e-9 relative of a whole number of timesteps;
+    /// [`MujocoError::Warning`] and [`MujocoError::Diverged`] from a step.
+    fn apply(&mut self, torque: ColRef<'_, f64>, period: f64) -> Result<(), MujocoError> {
+        self.hold(torque, period)
+    }
+
+    /// The motor torque (n, N·m) applied over the last [`Plant::apply`],
+    /// averaged over its MuJoCo steps (MuJoCo's `actuator_force`: the command,
+    /// clamped to the torque limits if any); zero before the first.
+    fn applied_torque(&self) -> ColRef<'_, f64> {
+        self.applied.as_ref()
+    }
 }

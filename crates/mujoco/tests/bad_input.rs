@@ -6,7 +6,9 @@
 mod common;
 
 use common::{panda_chain, panda_plant, panda_urdf};
+use faer::ColRef;
 use selfmotion_mujoco::{MujocoError, MujocoPlant, MujocoRobot, PlantSettings};
+use selfmotion_sim::Plant;
 
 fn build(urdf: &str, settings: PlantSettings) -> Result<MujocoRobot, MujocoError> {
     MujocoRobot::from_urdf(urdf, &panda_chain(), settings)
@@ -137,13 +139,15 @@ fn states_torques_and_periods_are_checked() {
     ));
     let mut plant = panda_plant(exact());
     assert!(matches!(
-        plant.apply(&[0.0; 6], 0.001).unwrap_err(),
+        plant
+            .apply(ColRef::from_slice(&[0.0; 6]), 0.001)
+            .unwrap_err(),
         MujocoError::Dimension { what: "torque", .. }
     ));
     let mut tau = [0.0; 7];
     tau[1] = f64::NAN;
     assert!(matches!(
-        plant.apply(&tau, 0.001).unwrap_err(),
+        plant.apply(ColRef::from_slice(&tau), 0.001).unwrap_err(),
         MujocoError::Invalid {
             what: "torque",
             index: 1,
@@ -152,11 +156,15 @@ fn states_torques_and_periods_are_checked() {
     ));
     // 1.5 timesteps: the plant does not round the period silently.
     assert!(matches!(
-        plant.apply(&[0.0; 7], 0.0015).unwrap_err(),
+        plant
+            .apply(ColRef::from_slice(&[0.0; 7]), 0.0015)
+            .unwrap_err(),
         MujocoError::Invalid { what: "period", .. }
     ));
     assert!(matches!(
-        plant.apply(&[0.0; 7], -0.001).unwrap_err(),
+        plant
+            .apply(ColRef::from_slice(&[0.0; 7]), -0.001)
+            .unwrap_err(),
         MujocoError::Invalid { what: "period", .. }
     ));
     // Nothing moved.

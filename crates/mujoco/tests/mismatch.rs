@@ -7,8 +7,9 @@
 mod common;
 
 use common::{model_dynamics, panda_chain, panda_model, panda_plant};
-use faer::Col;
+use faer::{Col, ColRef};
 use selfmotion_mujoco::{Forward, PlantSettings};
+use selfmotion_sim::Plant;
 
 const THETA: [f64; 7] = [0.3, -0.5, -0.4, -2.2, 0.4, 1.3, 2.3];
 const DTHETA: [f64; 7] = [0.4, -0.3, 0.5, -0.6, 0.7, -0.8, 0.9];
@@ -120,7 +121,7 @@ fn torque_limits_clamp_and_their_absence_clamps_nothing() {
     // The plant reports the clamped torque it held over a period.
     let mut plant = panda_plant(settings);
     plant.set_state(&THETA, &DTHETA).unwrap();
-    plant.apply(&command, 0.002).unwrap();
+    plant.apply(ColRef::from_slice(&command), 0.002).unwrap();
     for i in 0..7 {
         assert_eq!(
             plant.applied_torque()[i],
