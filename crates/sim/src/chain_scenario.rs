@@ -27,10 +27,9 @@
 //! `H(φ)`. Its guaranteed bound `M(θ; φ̂) ⪰ scale · μ · I = 1.05e-7 kg·m² · I`
 //! is far below the true `λ_min(M) ≈ 4.6e-3 kg·m²`, a consequence of link 2.
 
+use crate::assembly::{Adaptation, assemble, starting_sines};
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::paper::{InitialEstimate, ScenarioError};
-use crate::scenario::{Adaptation, assemble, starting_sines};
-use crate::{SineTerm, SumOfSines};
+use crate::{InitialEstimate, ScenarioError, SineTerm, SumOfSines};
 use selfmotion_control::{Gains, JointLimits};
 use selfmotion_estimation::Update;
 use selfmotion_kinematics::{ChainTaskMap, KinematicsError};
@@ -188,6 +187,14 @@ pub enum ChainScenarioError {
     },
 }
 
+/// A failed argument check, as the model error of the same name
+/// ([`ChainScenarioError::Model`]).
+impl From<selfmotion_linalg::LinalgError> for ChainScenarioError {
+    fn from(e: selfmotion_linalg::LinalgError) -> Self {
+        Self::Model(ModelError::from(e))
+    }
+}
+
 fn positive(what: &'static str, value: f64) -> Result<(), ChainScenarioError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
@@ -296,7 +303,7 @@ impl ChainScenario {
             RobotSource::Text(xml) => SerialChain::from_urdf_str(xml, &self.tool)?,
         };
         let n = chain.dof();
-        selfmotion_model::check::check_shape("theta0", self.theta0.len(), 1, n, 1)?;
+        selfmotion_linalg::check::check_shape("theta0", self.theta0.len(), 1, n, 1)?;
         let limits = (0..n)
             .map(|joint| {
                 chain.joints()[joint]
@@ -345,7 +352,7 @@ impl ChainScenario {
         let n = model.dof();
         let estimate = match &self.initial_estimate {
             ChainEstimate::BodyFactors(factors) => {
-                selfmotion_model::check::check_shape("body factors", factors.len(), 1, n, 1)?;
+                selfmotion_linalg::check::check_shape("body factors", factors.len(), 1, n, 1)?;
                 for &f in factors {
                     positive("body factor", f)?;
                 }

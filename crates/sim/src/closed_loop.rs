@@ -6,7 +6,7 @@ use crate::{OdeSystem, Trajectory};
 use faer::{Col, ColRef};
 use selfmotion_control::{ControlError, Controller, Reference, SampledError, SubTask};
 use selfmotion_kinematics::TaskMap;
-use selfmotion_model::check::{check_col, check_mat};
+use selfmotion_linalg::check::{check_col, check_mat};
 use selfmotion_model::{Dynamics, ModelError};
 use std::ops::Range;
 use thiserror::Error;
@@ -59,6 +59,14 @@ pub enum LoopError {
         /// The task map's `m`.
         task: usize,
     },
+}
+
+/// A failed argument check, as the model error of the same name
+/// ([`LoopError::Plant`]).
+impl From<selfmotion_linalg::LinalgError> for LoopError {
+    fn from(e: selfmotion_linalg::LinalgError) -> Self {
+        Self::Plant(ModelError::from(e))
+    }
 }
 
 /// [`LoopError::SpeedLimit`] for the first joint whose rate `|θ̇ᵢ|` exceeds
@@ -153,7 +161,7 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
         trajectory: R,
     ) -> Result<Self, LoopError> {
         let n = controller.dof();
-        selfmotion_model::check::check_shape("plant joints", plant.dof(), 1, n, 1)?;
+        selfmotion_linalg::check::check_shape("plant joints", plant.dof(), 1, n, 1)?;
         let plant = ForwardDynamics::new(plant, phi)?;
         check_col("truth", truth, controller.num_parameters())?;
         let m = controller.task_dim();
