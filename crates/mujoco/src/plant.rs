@@ -247,14 +247,15 @@ impl MujocoPlant {
             *count = w.number;
         }
         let steps = steps as u64;
-        for _ in 0..steps {
+        for step in 0..steps {
             self.data.step();
             self.steps += 1;
             if let Some(kind) =
                 (0..WARNINGS).find(|&k| self.data.warning()[k].number != warnings[k])
             {
+                // MuJoCo has reset its state (and time) by now.
                 return Err(MujocoError::Warning {
-                    t: self.data.time(),
+                    t: self.t + (step + 1) as f64 * h,
                     warning: warning_name(kind).to_string(),
                 });
             }
