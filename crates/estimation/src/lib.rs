@@ -77,3 +77,7 @@ pub use error::EstimationError;
 pub use estimator::{Estimator, EstimatorSettings, StateLayout};
 pub use least_squares::Update;
 pub use projection::AdmissibleSet;
+
+/// faer, whose matrix views the estimator takes and writes: a downstream
+/// crate uses it from here without a direct dependency.
+pub use faer;

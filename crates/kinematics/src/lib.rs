@@ -60,3 +60,10 @@ pub use error::KinematicsError;
 pub use planar::{PlanarTask, PlanarTaskMap, PlanarWorkspace};
 pub use redundancy::Redundancy;
 pub use task_map::TaskMap;
+
+/// faer, whose matrix views every task map and [`Redundancy`] takes and
+/// writes: a downstream crate uses it from here without a direct dependency.
+pub use faer;
+/// nalgebra, whose [`nalgebra::UnitQuaternion`] is a [`ChainPoseMap`]'s
+/// reference orientation.
+pub use nalgebra;

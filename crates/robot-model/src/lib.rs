@@ -84,3 +84,12 @@ pub use dynamics::Dynamics;
 pub use error::ModelError;
 pub use paper_arm::{PaperArm, PaperArmWorkspace};
 pub use planar_arm::{PlanarArm, PlanarArmWorkspace, PlanarLink, Plane};
+
+/// faer, whose matrix views ([`faer::MatRef`], [`faer::ColRef`], …) every
+/// evaluation takes and writes: a downstream crate uses it from here, at the
+/// version this crate was built with, without a direct dependency.
+pub use faer;
+/// nalgebra, whose fixed-size geometry ([`nalgebra::Vector3`],
+/// [`nalgebra::Matrix3`], [`nalgebra::Isometry3`]) describes a
+/// [`chain::SerialChain`]'s joints and bodies.
+pub use nalgebra;
