@@ -8,7 +8,6 @@ use faer::{ColMut, ColRef, MatMut};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use num_dual::{Dual64, HyperDual64};
 use selfmotion_linalg::check::{check_col, check_shape};
-use selfmotion_model::ModelError;
 use selfmotion_model::chain::SerialChain;
 use selfmotion_model::joint_key::JointKey;
 use std::f64::consts::PI;
@@ -181,7 +180,7 @@ impl ChainPoseMap {
     ///
     /// # Errors
     /// [`KinematicsError::NotRedundant`] unless the chain has `n > 6`
-    /// joints; [`ModelError::NonFinite`] (as [`KinematicsError::Argument`])
+    /// joints; [`KinematicsError::NonFinite`]
     /// if `reference` has a non-finite or all-zero quaternion.
     pub fn new(
         chain: &SerialChain,
@@ -194,12 +193,11 @@ impl ChainPoseMap {
         let q = reference.into_inner();
         let unit = q.coords / q.coords.norm();
         if let Some(index) = unit.iter().position(|v| !v.is_finite()) {
-            return Err(ModelError::NonFinite {
+            return Err(KinematicsError::NonFinite {
                 what: "reference",
                 index,
                 value: q.coords[index],
-            }
-            .into());
+            });
         }
         let reference = UnitQuaternion::new_unchecked(nalgebra::Quaternion::from(unit));
         Ok(Self {

@@ -5,7 +5,7 @@ use crate::{KinematicsError, TaskMap};
 use faer::{ColMut, ColRef, MatMut};
 use selfmotion_linalg::LinalgError;
 use selfmotion_linalg::check::{check_col, check_shape};
-use selfmotion_model::ModelError;
+use selfmotion_model::PlanarArm;
 use selfmotion_model::joint_key::JointKey;
 
 /// Which task coordinates a [`PlanarTaskMap`] returns.
@@ -62,8 +62,8 @@ impl PlanarTaskMap {
     ///
     /// # Errors
     /// [`KinematicsError::NotRedundant`] unless `n = lengths.len() > m`;
-    /// [`ModelError::NonPhysical`] (as [`KinematicsError::Argument`]) for a
-    /// length that is not finite and > 0.
+    /// [`KinematicsError::InvalidLength`] for a length that is not finite
+    /// and > 0.
     pub fn new(lengths: &[f64], task: PlanarTask) -> Result<Self, KinematicsError> {
         let (n, m) = (lengths.len(), task.dim());
         if n <= m {
@@ -74,18 +74,49 @@ impl PlanarTaskMap {
             .enumerate()
             .find(|(_, l)| !(l.is_finite() && **l > 0.0))
         {
-            return Err(ModelError::NonPhysical {
-                link,
-                what: "length",
-                value,
-                why: "must be finite and > 0",
-            }
-            .into());
+            return Err(KinematicsError::InvalidLength { link, value });
         }
         Ok(Self {
             lengths: lengths.to_vec(),
             task,
         })
+    }
+
+    /// The task map of the dynamics model `arm`, with its link lengths, so
+    /// that they are written once: the same relative joint angles and the
+    /// same base x axis as [`PlanarArm`].
+    ///
+    /// # Errors
+    /// [`KinematicsError::NotRedundant`] unless the arm has more joints than
+    /// `task` has coordinates.
+    pub fn from_arm(arm: &PlanarArm, task: PlanarTask) -> Result<Self, KinematicsError> {
+        Self::new(arm.lengths(), task)
+    }
+
+    /// Checks that this map describes the arm whose model has the link
+    /// lengths `model_lengths` (m; for example [`PlanarArm::lengths`] or
+    /// `PaperArm::LINK_LENGTHS`), bit for bit: where a model and a task map
+    /// are built separately, a typo in one would otherwise go unnoticed.
+    ///
+    /// # Errors
+    /// [`KinematicsError::Dimension`] for another number of links;
+    /// [`KinematicsError::LengthMismatch`] naming the first link that differs.
+    pub fn check_lengths(&self, model_lengths: &[f64]) -> Result<(), KinematicsError> {
+        let n = self.lengths.len();
+        check_shape("model lengths", model_lengths.len(), 1, n, 1)?;
+        match self
+            .lengths
+            .iter()
+            .zip(model_lengths)
+            .position(|(a, b)| a.to_bits() != b.to_bits())
+        {
+            None => Ok(()),
+            Some(link) => Err(KinematicsError::LengthMismatch {
+                link,
+                map: self.lengths[link],
+                model: model_lengths[link],
+            }),
+        }
     }
 
     /// The link lengths `l₁…lₙ` (m).

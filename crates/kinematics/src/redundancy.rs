@@ -122,8 +122,10 @@ impl Redundancy {
     ///
     /// # Errors
     /// [`KinematicsError::InvalidBound`] unless `δ` is finite and > 0;
-    /// [`KinematicsError::Argument`] for wrong sizes or non-finite entries (or
-    /// if the smallest eigenvalue of `JJᵀ` does not converge);
+    /// [`KinematicsError::Dimension`] or [`KinematicsError::NonFinite`] for
+    /// wrong sizes or non-finite entries; [`KinematicsError::Numerical`] if
+    /// the smallest eigenvalue of `JJᵀ` does not converge (not observed) or
+    /// its Cholesky factor fails after the singularity test passed;
     /// [`KinematicsError::Singular`] naming `σ_min(J)` and `δ` when
     /// `σ_min(J) < δ`. On error nothing is changed.
     pub fn update(

@@ -61,10 +61,13 @@ pub trait TaskMap {
     /// `Σᵢⱼ ∂²J/∂θᵢ∂θⱼ uᵢ wⱼ` (m×n): the derivative of `J̇(θ, u)` along `w`.
     ///
     /// Sub-tasks that depend on `J` (manipulability) need it for their
-    /// Hessian, and the null-space law needs that Hessian for `ġ`.
+    /// Hessian, and the null-space law needs that Hessian for `ġ`. Optional:
+    /// the default returns [`KinematicsError::NotProvided`], so a task map
+    /// used with other sub-tasks need not implement it.
     ///
     /// # Errors
-    /// Wrong sizes or non-finite entries.
+    /// Wrong sizes or non-finite entries;
+    /// [`KinematicsError::NotProvided`] from the default.
     fn jacobian_second_rate(
         &self,
         ws: &mut Self::Workspace,
@@ -72,5 +75,10 @@ pub trait TaskMap {
         u: ColRef<'_, f64>,
         w: ColRef<'_, f64>,
         out: MatMut<'_, f64>,
-    ) -> Result<(), KinematicsError>;
+    ) -> Result<(), KinematicsError> {
+        let _ = (ws, theta, u, w, out);
+        Err(KinematicsError::NotProvided {
+            what: "jacobian_second_rate",
+        })
+    }
 }

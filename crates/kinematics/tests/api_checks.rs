@@ -7,7 +7,6 @@ mod common;
 use common::{PAPER_LENGTHS, jacobian, jacobian_rate};
 use faer::{Col, Mat};
 use selfmotion_kinematics::{KinematicsError, PlanarTask, PlanarTaskMap, Redundancy, TaskMap};
-use selfmotion_model::ModelError;
 
 fn paper_arm() -> PlanarTaskMap {
     PlanarTaskMap::new(&PAPER_LENGTHS, PlanarTask::Position).unwrap()
@@ -30,15 +29,10 @@ fn task_map_needs_more_joints_than_coordinates() {
 fn task_map_rejects_non_physical_lengths() {
     for bad in [0.0, -0.3, f64::NAN, f64::INFINITY] {
         match PlanarTaskMap::new(&[0.4, bad, 0.3], PlanarTask::Position) {
-            Err(KinematicsError::Argument(ModelError::NonPhysical {
-                link: 1,
-                what: "length",
-                value,
-                ..
-            })) => {
+            Err(KinematicsError::InvalidLength { link: 1, value }) => {
                 assert!(value == bad || (value.is_nan() && bad.is_nan()));
             }
-            other => panic!("length {bad}: expected NonPhysical, got {other:?}"),
+            other => panic!("length {bad}: expected InvalidLength, got {other:?}"),
         }
     }
 }
@@ -52,12 +46,8 @@ fn task_map_rejects_bad_arguments() {
     let theta = Col::<f64>::from_fn(3, |i| 0.3 * i as f64);
     let mut nan = theta.clone();
     nan[1] = f64::NAN;
-    let dimension = |r: Result<(), KinematicsError>| {
-        matches!(
-            r,
-            Err(KinematicsError::Argument(ModelError::Dimension { .. }))
-        )
-    };
+    let dimension =
+        |r: Result<(), KinematicsError>| matches!(r, Err(KinematicsError::Dimension { .. }));
     assert!(dimension(map.jacobian(&mut ws, short.as_ref(), J.as_mut())));
     assert!(dimension(map.jacobian(
         &mut ws,
@@ -90,19 +80,19 @@ fn task_map_rejects_bad_arguments() {
     )));
     assert!(matches!(
         map.jacobian_rate(&mut ws, theta.as_ref(), nan.as_ref(), J.as_mut()),
-        Err(KinematicsError::Argument(ModelError::NonFinite {
+        Err(KinematicsError::NonFinite {
             what: "dtheta",
             index: 1,
             ..
-        }))
+        })
     ));
     assert!(matches!(
         map.jacobian(&mut ws, nan.as_ref(), J.as_mut()),
-        Err(KinematicsError::Argument(ModelError::NonFinite {
+        Err(KinematicsError::NonFinite {
             what: "theta",
             index: 1,
             ..
-        }))
+        })
     ));
 }
 
@@ -141,27 +131,21 @@ fn redundancy_rejects_bad_arguments() {
     }
     assert!(matches!(
         r.update(Mat::zeros(2, 4).as_ref(), Jdot.as_ref(), 1e-3),
-        Err(KinematicsError::Argument(ModelError::Dimension {
-            what: "J",
-            ..
-        }))
+        Err(KinematicsError::Dimension { what: "J", .. })
     ));
     assert!(matches!(
         r.update(J.as_ref(), Mat::zeros(3, 3).as_ref(), 1e-3),
-        Err(KinematicsError::Argument(ModelError::Dimension {
-            what: "Jdot",
-            ..
-        }))
+        Err(KinematicsError::Dimension { what: "Jdot", .. })
     ));
     let mut bad = Jdot.clone();
     bad[(1, 2)] = f64::NAN;
     assert!(matches!(
         r.update(J.as_ref(), bad.as_ref(), 1e-3),
-        Err(KinematicsError::Argument(ModelError::NonFinite {
+        Err(KinematicsError::NonFinite {
             what: "Jdot",
             index: 5,
             ..
-        }))
+        })
     ));
 }
 
@@ -284,4 +268,122 @@ fn update_projection_skips_only_the_rates() {
     partial.update(J.as_ref(), Jdot.as_ref(), 1e-3).unwrap();
     assert_eq!(partial.pseudo_inverse_rate(), full.pseudo_inverse_rate());
     assert_eq!(partial.projection_rate(), full.projection_rate());
+}
+
+#[test]
+fn task_map_from_a_model_has_its_lengths_and_checks_others() {
+    use selfmotion_model::{PlanarArm, PlanarLink, Plane};
+    let links: Vec<_> = [0.5, 0.4, 0.3, 0.2]
+        .iter()
+        .map(|&length| PlanarLink {
+            length,
+            mass: 1.0,
+            com: 0.5 * length,
+            inertia: 0.01,
+            friction: 0.0,
+        })
+        .collect();
+    let arm = PlanarArm::new(&links, Plane::Horizontal).unwrap();
+    let map = PlanarTaskMap::from_arm(&arm, PlanarTask::PositionAndOrientation).unwrap();
+    assert_eq!(map.lengths(), arm.lengths());
+    assert_eq!(map.check_lengths(arm.lengths()), Ok(()));
+    // One ulp off in link 2 is a different arm.
+    let mut typo = arm.lengths().to_vec();
+    typo[2] = f64::from_bits(typo[2].to_bits() + 1);
+    assert_eq!(
+        map.check_lengths(&typo),
+        Err(KinematicsError::LengthMismatch {
+            link: 2,
+            map: 0.3,
+            model: typo[2],
+        })
+    );
+    assert!(matches!(
+        map.check_lengths(&PAPER_LENGTHS),
+        Err(KinematicsError::Dimension {
+            what: "model lengths",
+            expected_rows: 4,
+            rows: 3,
+            ..
+        })
+    ));
+    // Three joints are not redundant for a 3-coordinate task.
+    let three = PlanarArm::new(&links[..3], Plane::Horizontal).unwrap();
+    assert_eq!(
+        PlanarTaskMap::from_arm(&three, PlanarTask::PositionAndOrientation),
+        Err(KinematicsError::NotRedundant { n: 3, m: 3 })
+    );
+}
+
+/// A user's task map that implements only what every task map must: the
+/// second rate of its Jacobian comes from the trait's default.
+struct Line;
+
+impl TaskMap for Line {
+    type Workspace = ();
+    fn dof(&self) -> usize {
+        2
+    }
+    fn task_dim(&self) -> usize {
+        1
+    }
+    fn workspace(&self) {}
+    fn position(
+        &self,
+        _: &mut (),
+        theta: faer::ColRef<'_, f64>,
+        mut out: faer::ColMut<'_, f64>,
+    ) -> Result<(), KinematicsError> {
+        selfmotion_linalg::check::check_col("theta", theta, 2)?;
+        out[0] = theta[0] + theta[1];
+        Ok(())
+    }
+    fn jacobian(
+        &self,
+        _: &mut (),
+        theta: faer::ColRef<'_, f64>,
+        mut out: faer::MatMut<'_, f64>,
+    ) -> Result<(), KinematicsError> {
+        selfmotion_linalg::check::check_col("theta", theta, 2)?;
+        out.fill(1.0);
+        Ok(())
+    }
+    fn jacobian_rate(
+        &self,
+        _: &mut (),
+        _: faer::ColRef<'_, f64>,
+        _: faer::ColRef<'_, f64>,
+        mut out: faer::MatMut<'_, f64>,
+    ) -> Result<(), KinematicsError> {
+        out.fill(0.0);
+        Ok(())
+    }
+}
+
+#[test]
+fn a_user_task_map_needs_no_second_rate_and_reports_its_checks() {
+    let theta = Col::<f64>::zeros(2);
+    let mut out = Mat::<f64>::zeros(1, 2);
+    assert_eq!(
+        Line.jacobian_second_rate(
+            &mut (),
+            theta.as_ref(),
+            theta.as_ref(),
+            theta.as_ref(),
+            out.as_mut()
+        ),
+        Err(KinematicsError::NotProvided {
+            what: "jacobian_second_rate"
+        })
+    );
+    let mut x = Col::<f64>::zeros(1);
+    assert!(matches!(
+        Line.position(&mut (), Col::<f64>::zeros(3).as_ref(), x.as_mut()),
+        Err(KinematicsError::Dimension {
+            what: "theta",
+            expected_rows: 2,
+            rows: 3,
+            ..
+        })
+    ));
 }

@@ -9,7 +9,6 @@ use chain_fixtures::body;
 use faer::{Col, Mat};
 use nalgebra::{Isometry3, Vector3};
 use selfmotion_kinematics::{ChainTaskMap, KinematicsError, Redundancy, TaskMap};
-use selfmotion_model::ModelError;
 use selfmotion_model::chain::{Joint, SerialChain};
 
 /// An n-joint arm with alternating z / y axes and one prismatic joint (the
@@ -49,11 +48,11 @@ fn chains_of_three_or_fewer_joints_are_refused() {
 }
 
 fn is_dimension(r: Result<(), KinematicsError>, name: &str) -> bool {
-    matches!(r, Err(KinematicsError::Argument(ModelError::Dimension { what, .. })) if what == name)
+    matches!(r, Err(KinematicsError::Dimension { what, .. }) if what == name)
 }
 
 fn is_non_finite(r: Result<(), KinematicsError>, name: &str, at: usize) -> bool {
-    matches!(r, Err(KinematicsError::Argument(ModelError::NonFinite { what, index, .. })) if what == name && index == at)
+    matches!(r, Err(KinematicsError::NonFinite { what, index, .. }) if what == name && index == at)
 }
 
 #[test]

@@ -36,7 +36,6 @@ use faer::{Col, Mat};
 use nalgebra::{Isometry3, Rotation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use selfmotion_kinematics::{ChainPoseMap, ChainTaskMap, KinematicsError, Redundancy, TaskMap};
-use selfmotion_model::ModelError;
 use selfmotion_model::chain::{Joint, SerialChain};
 use std::f64::consts::PI;
 
@@ -346,11 +345,11 @@ fn chains_of_six_or_fewer_joints_are_refused() {
 }
 
 fn is_dimension(r: Result<(), KinematicsError>, name: &str) -> bool {
-    matches!(r, Err(KinematicsError::Argument(ModelError::Dimension { what, .. })) if what == name)
+    matches!(r, Err(KinematicsError::Dimension { what, .. }) if what == name)
 }
 
 fn is_non_finite<T: std::fmt::Debug>(r: Result<T, KinematicsError>, name: &str, at: usize) -> bool {
-    matches!(r, Err(KinematicsError::Argument(ModelError::NonFinite { what, index, .. })) if what == name && index == at)
+    matches!(r, Err(KinematicsError::NonFinite { what, index, .. }) if what == name && index == at)
 }
 
 #[test]
@@ -405,10 +404,7 @@ fn wrong_sizes_are_refused() {
     ));
     assert!(matches!(
         ChainPoseMap::tool_orientation(&panda(), short.as_ref()),
-        Err(KinematicsError::Argument(ModelError::Dimension {
-            what: "theta0",
-            ..
-        }))
+        Err(KinematicsError::Dimension { what: "theta0", .. })
     ));
 }
 
