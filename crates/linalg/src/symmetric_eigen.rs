@@ -2,12 +2,16 @@
 //! by cyclic Jacobi rotations, on caller-provided buffers and without
 //! allocation.
 //!
-//! Shared by the upper layers wherever a small symmetric spectrum is needed
-//! every evaluation: `λ_min(JJᵀ)` for the singularity test of Remark 2,
-//! `λ_min` and its eigenvector of the inertia-certificate blocks (Remark 4),
-//! and `λ_min(M̂)` for the controller's diagnostics. For the sizes met there
-//! (k ≤ 8) it is several times faster than a general tridiagonal-QR EVD,
-//! whose fixed per-call cost dominates at that size.
+//! Where it is used: [`SymmetricEigen`] runs it up to [`JACOBI_MAX_DIM`]`= 4`
+//! and faer's self-adjoint EVD above; in the layers, only the estimator
+//! calls it, on a failure path (to name `λ_min` of a matrix whose Cholesky
+//! factor failed). The per-evaluation smallest eigenvalues (`λ_min(JJᵀ)` for
+//! Remark 2, `λ_min(M̂)` for the diagnostics) use
+//! [`crate::smallest_eigenvalue`] instead. Measured here
+//! (`benches/symmetric_eigen.rs`, eigenvalues and vectors): Jacobi is about
+//! three times faster than faer's EVD at 3×3 (0.35 against 1.1 µs), whose
+//! fixed per-call cost dominates there, but slower from 8×8 on (6.5 against
+//! 4.1 µs); hence the bound of 4.
 //!
 //! **Method.** Each rotation `A ← Rᵀ A R` in a plane `(p, q)` zeroes `a_pq`;
 //! a sweep visits every pair `p < q` once and rotates only where
@@ -43,7 +47,7 @@ use faer::linalg::evd::{self, ComputeEigenvectors};
 use faer::{Col, ColMut, ColRef, Mat, MatMut, MatRef, Par};
 
 /// Upper bound on the Jacobi sweeps of [`eigen_in_place`]; convergence is
-/// quadratic and k ≤ 8 needs at most about 10 (module docs).
+/// quadratic and k ≤ 8 needed at most 10 in the module docs' trials.
 pub const MAX_SWEEPS: usize = 30;
 
 /// Entries whose largest magnitude lies outside `[2⁻⁵⁰⁰, 2⁵⁰⁰]` are rescaled by
