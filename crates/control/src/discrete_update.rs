@@ -69,7 +69,7 @@ use selfmotion_estimation::{AdmissibleSet, StateLayout, Update};
 /// Bisections of a step cut back to the admissible set's boundary: `λ` to
 /// `2⁻³⁰ ≈ 1e-9` of the step.
 pub const BISECTIONS: usize = 30;
-use selfmotion_model::dense::gemv;
+use selfmotion_linalg::dense::gemv;
 
 /// What one period's advance needs from the controller evaluation at its
 /// start, copied so that a later failed evaluation cannot change it.
