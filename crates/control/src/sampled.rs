@@ -7,8 +7,8 @@ use crate::discrete_update::{DiscreteUpdate, PeriodStart};
 use crate::{ControlError, Controller, Diagnostics, Reference, SubTask};
 use faer::{Col, ColRef, MatRef};
 use selfmotion_kinematics::TaskMap;
-use selfmotion_model::Dynamics;
 use selfmotion_linalg::check::{check_col, check_shape};
+use selfmotion_model::Dynamics;
 use thiserror::Error;
 
 /// Why a [`SampledController`] call was refused; after any of them the

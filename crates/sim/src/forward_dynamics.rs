@@ -6,8 +6,8 @@ use crate::closed_loop::LoopError;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt;
 use faer::{Col, ColRef, Mat, Par};
-use selfmotion_model::Dynamics;
 use selfmotion_linalg::check::check_col;
+use selfmotion_model::Dynamics;
 
 /// A model with its true parameters `φ` and the buffers of one solve of
 /// `M θ̈ = τ − N` through a Cholesky factor; nothing allocates after `new`.
