@@ -12,8 +12,9 @@
 mod closed_loop_common;
 
 use closed_loop_common as common;
+use selfmotion::model::PaperArm;
 use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop};
-use selfmotion::sim::{Plant, PlantState, simulate, simulate_sampled};
+use selfmotion::sim::{ModelPlant, Plant, PlantState, simulate, simulate_sampled};
 
 /// Limits (N·m) below the peak torques of the run without limits (4.2, 3.6 and
 /// 2.7 N·m over [0, 3] s), so the drives saturate during its transient.
@@ -72,8 +73,8 @@ fn bad_torque_limits_are_errors() {
 /// The paper's loop taken apart for a sampled-data run, with drives that
 /// saturate at [`LIMITS`] in the plant.
 fn saturating_parts() -> selfmotion::sim::SampledParts<
-    selfmotion::model::PaperArm,
-    selfmotion::model::PaperArm,
+    PaperArm,
+    PaperArm,
     selfmotion::kinematics::PlanarTaskMap,
     selfmotion::control::JointLimits,
     selfmotion::sim::PaperTrajectory,
@@ -129,17 +130,23 @@ impl<P: Plant> Plant for Unreported<P> {
 /// size of the saturation.
 #[test]
 fn plant_torque_limits_are_applied_reported_and_filtered() {
-    const PERIOD: f64 = 1e-3;
-    let mut parts = saturating_parts();
-    let run = simulate_sampled(
-        &mut parts.plant,
-        &mut parts.controller,
-        &parts.trajectory,
-        T1,
-        PERIOD,
-        Some(parts.truth.as_ref()),
-    )
-    .unwrap();
+    // A 1 kHz run of the saturating parts' controller on `plant(parts.plant)`.
+    fn run_with<P: Plant>(
+        plant: impl FnOnce(ModelPlant<PaperArm>) -> P,
+    ) -> selfmotion::sim::SampledRecording<P::Error> {
+        let mut parts = saturating_parts();
+        let mut plant = plant(parts.plant);
+        simulate_sampled(
+            &mut plant,
+            &mut parts.controller,
+            &parts.trajectory,
+            T1,
+            1e-3,
+            Some(parts.truth.as_ref()),
+        )
+        .unwrap()
+    }
+    let run = run_with(|plant| plant);
     assert!(run.completed(), "{:?}", run.failure);
     let tau = common::vectors(&run.table, "tau", 3);
     let applied = common::vectors(&run.table, "applied_tau", 3);
@@ -159,20 +166,10 @@ fn plant_torque_limits_are_applied_reported_and_filtered() {
     };
     let reported = a3(&run.table);
 
-    let mut parts = saturating_parts();
-    let mut plant = Unreported {
-        plant: parts.plant,
+    let hidden = run_with(|plant| Unreported {
+        plant,
         command: faer::Col::zeros(3),
-    };
-    let hidden = simulate_sampled(
-        &mut plant,
-        &mut parts.controller,
-        &parts.trajectory,
-        T1,
-        PERIOD,
-        Some(parts.truth.as_ref()),
-    )
-    .unwrap();
+    });
     let hidden_a3 = a3(&hidden.table);
     eprintln!(
         "commands beyond a limit at {:.0} % of the samples; max |τ_f − Y_f φ|: {reported:.2e} with the applied torque, {hidden_a3:.2e} with the command",

@@ -49,7 +49,8 @@
 //! **Departure from the paper**, which is continuous-time: the estimate's
 //! weight `M̂⁻¹` and `W` are held over the period (evaluated at `φ̂_k`, `θ_k`).
 //!
-//! **Known limit.** The torque's `u2` (35) still uses the continuous-time
+//! **Known limit (diagnosis not yet verified).** The torque's `u2` (35)
+//! still uses the continuous-time
 //! rate `φ̂̇` of [`crate::Controller::step`], while `φ̂` moves by the
 //! implicit (and possibly cut) step `δ/h`; the two agree where the
 //! estimator is not stiff (the paper's arm: the sampled loop converges to
