@@ -19,7 +19,8 @@ use closed_loop_common as common;
 use selfmotion::control::JointLimits;
 use selfmotion::kinematics::PlanarTaskMap;
 use selfmotion::model::PaperArm;
-use selfmotion::sim::paper::{InitialEstimate, PaperOptions, paper_loop};
+use selfmotion::sim::InitialEstimate;
+use selfmotion::sim::paper::{PaperOptions, paper_loop};
 use selfmotion::sim::{
     LoopError, MeasurementNoise, ModelPlant, PaperTrajectory, SampledParts, SampledRecording,
     SimError, Table, simulate, simulate_sampled,

@@ -189,6 +189,7 @@
 mod controller;
 pub mod discrete_update;
 mod error;
+mod finite_signal;
 mod gains;
 mod joint_limits;
 mod manipulability;
