@@ -225,10 +225,10 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
     /// of the task map or `σ_min(J) < δ`
     /// ([`selfmotion_kinematics::KinematicsError::Singular`]); an estimator
     /// error (`M̂` not positive definite, a state that is not finite);
-    /// [`ControlError::NonFiniteSignal`] naming the first signal that
-    /// overflowed inside the step (`x`, `z`, `phi_hat_rate`, `mhat_rate_z`,
-    /// `e`, `de`, `r`, `y`, `u1`, `u2`, the sub-task's `beta`, `y_a`,
-    /// `y_a_rate`, `J_s`, `g`, `g_rate`, then `de_n`, `p`, `phi_n`, `torque`).
+    /// [`ControlError::NonFiniteSignal`] for a signal that overflowed inside
+    /// the step: `phi_hat_rate`; the sub-task's `beta`, `y_a`, `g`, `g_rate`;
+    /// then the first of `x`, `z`, `e`, `de`, `r`, `y`, `de_n`, `p`, `phi_n`
+    /// (stage order); then `torque`.
     pub fn step(
         &mut self,
         theta: ColRef<'_, f64>,
@@ -291,6 +291,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         self.estimation_stage(theta, dtheta, state)?;
         self.task_space_stage(dtheta, reference)?;
         self.null_space_stage(theta, dtheta)?;
+        self.pending.check_finite()?;
         self.torque_stage(state)?;
 
         let filtered = applied.unwrap_or(self.buffers.tau.as_ref());

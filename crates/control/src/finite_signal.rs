@@ -13,7 +13,10 @@ use faer::ColRef;
 pub(crate) fn finite(what: &'static str, v: ColRef<'_, f64>) -> Result<(), ControlError> {
     // `0·x` is 0 for finite x and NaN for NaN or ±∞: one branch-free pass,
     // the entry is searched for only on failure.
-    let probe: f64 = v.iter().map(|x| x * 0.0).sum();
+    let probe: f64 = match v.try_as_col_major() {
+        Some(contiguous) => contiguous.as_slice().iter().map(|x| x * 0.0).sum(),
+        None => v.iter().map(|x| x * 0.0).sum(),
+    };
     if probe == 0.0 {
         return Ok(());
     }

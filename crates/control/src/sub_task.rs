@@ -211,7 +211,7 @@ impl SubTaskSignals {
     /// # Errors
     /// [`ModelError::Dimension`] for buffers not sized for `n` joints;
     /// [`ControlError::NonFiniteSignal`] naming the first non-finite signal
-    /// (`beta`, `y_a`, `y_a_rate`, `J_s`, `g`, `g_rate`).
+    /// (`beta`, `y_a`, `g`, `g_rate`).
     pub(crate) fn update(
         &mut self,
         k_y: f64,
@@ -232,8 +232,6 @@ impl SubTaskSignals {
         for i in 0..n {
             self.j_s[i] = -k_y * y_a * grad[i];
         }
-        finite_scalar("y_a_rate", self.y_a_rate)?;
-        finite("J_s", self.j_s.as_ref())?;
         if k_s == 0.0 {
             self.g.as_mut().fill(0.0);
             self.g_rate.as_mut().fill(0.0);

@@ -1,6 +1,8 @@
 //! The signals of one controller step, kept for logging and for the
 //! closed-loop identities.
 
+use crate::ControlError;
+use crate::finite_signal::finite;
 use faer::Col;
 
 /// Every signal of one controller step, for logging and for the closed-loop
@@ -60,5 +62,43 @@ impl Diagnostics {
             constraint: 0.0,
             projection_weight: 0.0,
         }
+    }
+
+    /// Checks the signals a step computed before its torque, in the order the
+    /// stages compute them (`x`, `z`, `e`, `de`, `r`, `y`, `de_n`, `p`,
+    /// `phi_n`), so that the first non-finite one names the stage that
+    /// overflowed (NaN and ±∞ propagate to every later signal).
+    ///
+    /// # Errors
+    /// [`ControlError::NonFiniteSignal`] naming that signal.
+    pub(super) fn check_finite(&self) -> Result<(), ControlError> {
+        let signals = [
+            &self.x,
+            &self.z,
+            &self.e,
+            &self.de,
+            &self.r,
+            &self.y,
+            &self.de_n,
+            &self.p,
+            &self.phi_n,
+        ];
+        // One branch-free pass (`0·v` is 0 exactly for finite v); the names
+        // are needed only on failure.
+        let probe: f64 = signals
+            .iter()
+            .map(|v| match v.as_ref().try_as_col_major() {
+                Some(contiguous) => contiguous.as_slice().iter().map(|x| x * 0.0).sum(),
+                None => f64::NAN,
+            })
+            .sum();
+        if probe == 0.0 {
+            return Ok(());
+        }
+        let names = ["x", "z", "e", "de", "r", "y", "de_n", "p", "phi_n"];
+        for (what, signal) in names.into_iter().zip(signals) {
+            finite(what, signal.as_ref())?;
+        }
+        Ok(())
     }
 }

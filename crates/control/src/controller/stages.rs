@@ -2,11 +2,14 @@
 //! space, sub-task and null space, torque.
 //!
 //! Each stage reads what the earlier ones left in the pending diagnostics and
-//! the step's buffers, writes its own signals there, and checks that they are
-//! finite ([`ControlError::NonFiniteSignal`] names the first that overflowed).
-//! The inputs were checked once at the step's boundary, the gains at
-//! construction, so the stages call the laws' kernels without re-checking
-//! either.
+//! the step's buffers and writes its own signals there. The inputs were
+//! checked once at the step's boundary, the gains at construction, so the
+//! stages call the laws' kernels without re-checking either. What a stage
+//! computes is checked once for finiteness, in stage order, after the null
+//! space ([`Diagnostics::check_finite`](super::Diagnostics)), with three
+//! checks where a non-finite value would otherwise surface as another
+//! layer's error or be hidden: `φ̂̇` before the model evaluates `M(θ; φ̂̇)`,
+//! the sub-task's `β`, `y_a`, `g`, `ġ`, and `τ` before it is clamped.
 
 use super::{Controller, Reference};
 use crate::finite_signal::finite;
@@ -32,7 +35,6 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             .jacobian(&mut self.task_ws, theta, b.jacobian.as_mut())?;
         self.task
             .jacobian_rate(&mut self.task_ws, theta, dtheta, b.jacobian_rate.as_mut())?;
-        finite("x", d.x.as_ref())?;
         // Checks J and J̇ (the task map's output) for finiteness.
         self.redundancy.update_projection(
             b.jacobian.as_ref(),
@@ -57,12 +59,12 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         d.z.copy_from(est.prediction_error());
         d.constraint = est.constraint();
         d.projection_weight = est.projection_weight();
-        finite("z", d.z.as_ref())?;
+        // Checked here: the model would refuse a non-finite φ̂̇ as its argument.
         finite("phi_hat_rate", est.parameter_rate())?;
         let out = self.buffers.mhat_rate_z.as_mut();
         self.estimator
             .inertia_rate_z(&self.model, &mut self.model_ws, out)?;
-        finite("mhat_rate_z", self.buffers.mhat_rate_z.as_ref())
+        Ok(())
     }
 
     /// Task space, section 4: `e`, `ė` (17), `r` (37), `y` (41), `u_aux` (43),
@@ -83,12 +85,8 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             d.e.as_mut(),
             d.de.as_mut(),
         )?;
-        finite("e", d.e.as_ref())?;
-        finite("de", d.de.as_ref())?;
         task_space::filtered_error(d.e.as_ref(), d.de.as_ref(), g, d.r.as_mut());
-        finite("r", d.r.as_ref())?;
         task_space::auxiliary_error(d.r.as_ref(), jac, d.z.as_ref(), g, d.y.as_mut())?;
-        finite("y", d.y.as_ref())?;
         task_space::auxiliary_input(jac, jac_rate, d.z.as_ref(), g, b.u_aux.as_mut())?;
         task_space::task_input(
             reference.acceleration,
@@ -100,7 +98,6 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             g,
             b.u1.as_mut(),
         )?;
-        finite("u1", b.u1.as_ref())?;
         let est = &self.estimator;
         task_space::estimation_input(
             est.filtered_regressor(),
@@ -108,8 +105,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             b.mhat_rate_z.as_ref(),
             g,
             b.u2.as_mut(),
-        )?;
-        finite("u2", b.u2.as_ref())
+        )
     }
 
     /// Sub-task and null space, sections 5–6: `β`, `y_a`, `g`, `ġ` (56)–(60),
@@ -132,7 +128,6 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
         }
         let projector = self.redundancy.null_space_projector();
         null_space::null_space_error(projector, b.g_minus_dtheta.as_ref(), d.de_n.as_mut())?;
-        finite("de_n", d.de_n.as_ref())?;
         null_space::null_space_auxiliary_error(
             d.de_n.as_ref(),
             projector,
@@ -140,7 +135,6 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             g,
             d.p.as_mut(),
         )?;
-        finite("p", d.p.as_ref())?;
         null_space::null_space_input(
             projector,
             self.redundancy.j_phi(),
@@ -151,8 +145,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
             g,
             b.work.as_mut(),
             d.phi_n.as_mut(),
-        )?;
-        finite("phi_n", d.phi_n.as_ref())
+        )
     }
 
     /// Torque, eq. (26): `τ = M̂ (J⁺u1 + φ_N) + Y_N φ̂ + u2`, checked finite

@@ -4,7 +4,7 @@
 use super::Estimator;
 use crate::EstimationError;
 use faer::reborrow::ReborrowMut;
-use faer::{Col, ColMut, ColRef};
+use faer::{ColMut, ColRef};
 use selfmotion_model::Dynamics;
 use selfmotion_model::check::check_shape;
 use selfmotion_model::dense::gemv;
@@ -12,31 +12,44 @@ use selfmotion_model::dense::gemv;
 /// `θ`, `θ̇` (n) and `φ̂` (p) of the last successful evaluation.
 #[derive(Debug)]
 pub(super) struct EvaluationPoint {
-    theta: Col<f64>,
-    dtheta: Col<f64>,
-    phi_hat: Col<f64>,
+    theta: Vec<f64>,
+    dtheta: Vec<f64>,
+    phi_hat: Vec<f64>,
 }
 
 impl EvaluationPoint {
     /// Zeroed buffers for `n` joints and `p` parameters.
     pub(super) fn new(n: usize, p: usize) -> Self {
         Self {
-            theta: Col::zeros(n),
-            dtheta: Col::zeros(n),
-            phi_hat: Col::zeros(p),
+            theta: vec![0.0; n],
+            dtheta: vec![0.0; n],
+            phi_hat: vec![0.0; p],
         }
     }
 
-    /// Keeps copies of `θ`, `θ̇` and `φ̂` (already checked by the evaluation).
+    /// Keeps copies of `θ`, `θ̇` and `φ̂` (their lengths already checked by
+    /// the evaluation).
     pub(super) fn keep(
         &mut self,
         theta: ColRef<'_, f64>,
         dtheta: ColRef<'_, f64>,
         phi_hat: ColRef<'_, f64>,
     ) {
-        self.theta.copy_from(theta);
-        self.dtheta.copy_from(dtheta);
-        self.phi_hat.copy_from(phi_hat);
+        copy_into(&mut self.theta, theta);
+        copy_into(&mut self.dtheta, dtheta);
+        copy_into(&mut self.phi_hat, phi_hat);
+    }
+}
+
+/// Copies `src` into `dst` (same length): one slice copy when `src` is
+/// contiguous (a tenth of the instructions of faer's indexing at n = 3).
+fn copy_into(dst: &mut [f64], src: ColRef<'_, f64>) {
+    match src.try_as_col_major() {
+        Some(contiguous) => dst.copy_from_slice(contiguous.as_slice()),
+        None => dst
+            .iter_mut()
+            .zip(src.iter())
+            .for_each(|(slot, &value)| *slot = value),
     }
 }
 
@@ -67,16 +80,16 @@ impl Estimator {
         let z = self.prediction.z();
         model.inertia(
             ws,
-            point.theta.as_ref(),
+            ColRef::from_slice(&point.theta),
             self.phi_dot.as_ref(),
             self.inertia_scratch.as_mut(),
         )?;
         gemv(out.rb_mut(), 0.0, self.inertia_scratch.as_ref(), z, 1.0)?;
         model.inertia_rate(
             ws,
-            point.theta.as_ref(),
-            point.dtheta.as_ref(),
-            point.phi_hat.as_ref(),
+            ColRef::from_slice(&point.theta),
+            ColRef::from_slice(&point.dtheta),
+            ColRef::from_slice(&point.phi_hat),
             self.inertia_scratch.as_mut(),
         )?;
         gemv(out.rb_mut(), 1.0, self.inertia_scratch.as_ref(), z, 1.0)?;
