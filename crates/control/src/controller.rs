@@ -23,8 +23,8 @@ use crate::{ControlError, Gains, SubTask, SubTaskEval, SubTaskSignals};
 use faer::{Col, ColRef, MatRef};
 use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings, StateLayout, Update};
 use selfmotion_kinematics::{Redundancy, TaskMap};
+use selfmotion_linalg::check::{check_col, check_shape};
 use selfmotion_model::Dynamics;
-use selfmotion_model::check::{check_col, check_shape};
 use step_buffers::StepBuffers;
 
 /// The desired task-space trajectory at one instant: `x_d`, `ẋ_d`, `ẍ_d`

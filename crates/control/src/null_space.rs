@@ -7,7 +7,7 @@
 
 use crate::{ControlError, Gains};
 use faer::{ColMut, ColRef, MatRef};
-use selfmotion_model::check::{check_col, check_mat, check_shape};
+use selfmotion_linalg::check::{check_col, check_mat, check_shape};
 
 /// Null-space velocity error `ė_N = (I − J⁺J)(g − θ̇)`, eq. (49).
 ///
@@ -99,7 +99,7 @@ pub(crate) mod kernels {
     use crate::{ControlError, Gains};
     use faer::reborrow::{Reborrow, ReborrowMut};
     use faer::{ColMut, ColRef, MatRef};
-    use selfmotion_model::dense::gemv;
+    use selfmotion_linalg::dense::gemv;
 
     /// [`super::null_space_error`], eq. (49).
     pub(crate) fn null_space_error(

@@ -8,7 +8,7 @@
 
 use crate::{ControlError, Gains};
 use faer::{ColMut, ColRef, MatRef};
-use selfmotion_model::check::{check_col, check_mat, check_shape};
+use selfmotion_linalg::check::{check_col, check_mat, check_shape};
 
 /// Task-space errors: `e = x_d − x` (17) and `ė = ẋ_d − J θ̇` (its derivative, by eq. 4).
 ///
@@ -151,7 +151,7 @@ pub(crate) mod kernels {
     use crate::{ControlError, Gains};
     use faer::reborrow::ReborrowMut;
     use faer::{ColMut, ColRef, MatRef};
-    use selfmotion_model::dense::gemv;
+    use selfmotion_linalg::dense::gemv;
 
     /// [`super::tracking_errors`], eq. (17).
     pub(crate) fn tracking_errors(

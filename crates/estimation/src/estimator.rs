@@ -24,8 +24,8 @@ use crate::prediction_error::PredictionError;
 use crate::projection::{AdmissibleSet, positive};
 use faer::{Col, ColRef, Mat, MatMut, MatRef};
 use inertia_rate::EvaluationPoint;
+use selfmotion_linalg::check::{check_col, check_mat, check_shape};
 use selfmotion_model::Dynamics;
-use selfmotion_model::check::{check_col, check_mat, check_shape};
 
 /// The parameter estimator of eqs. (31)–(34), (46)–(47) with the projection of
 /// Remark 4, as a continuous-time system on a flat state (layout in [`StateLayout`]).

@@ -18,8 +18,8 @@ use crate::task_space::kernels as task_space;
 use crate::{ControlError, SubTask};
 use faer::ColRef;
 use selfmotion_kinematics::TaskMap;
+use selfmotion_linalg::dense::gemv;
 use selfmotion_model::Dynamics;
-use selfmotion_model::dense::gemv;
 
 impl<D: Dynamics, T: TaskMap, S: SubTask> Controller<D, T, S> {
     /// Kinematics, eqs. (4)–(16): `x`, `J`, `J̇` from the task map; `J⁺`,

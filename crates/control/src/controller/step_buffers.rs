@@ -1,7 +1,7 @@
 //! The scratch of one controller step, allocated once.
 
 use faer::{Col, Mat};
-use selfmotion_model::smallest_eigenvalue::SmallestEigenvalue;
+use selfmotion_linalg::smallest_eigenvalue::SmallestEigenvalue;
 
 /// Intermediate signals of one step that are not [`Diagnostics`](super::Diagnostics),
 /// and the step's torque before it is committed.

@@ -4,7 +4,7 @@
 use super::Estimator;
 use crate::EstimationError;
 use faer::ColRef;
-use selfmotion_model::check::check_col;
+use selfmotion_linalg::check::check_col;
 
 impl Estimator {
     /// Lyapunov function (C1): `V₁ = ½ φ̃ᵀ R φ̃` with `φ̃ = φ − φ̂` (24), `R = Γ⁻¹`

@@ -5,9 +5,9 @@ use super::Estimator;
 use crate::EstimationError;
 use faer::reborrow::ReborrowMut;
 use faer::{ColMut, ColRef};
+use selfmotion_linalg::check::check_shape;
+use selfmotion_linalg::dense::gemv;
 use selfmotion_model::Dynamics;
-use selfmotion_model::check::check_shape;
-use selfmotion_model::dense::gemv;
 
 /// `θ`, `θ̇` (n) and `φ̂` (p) of the last successful evaluation.
 #[derive(Debug)]

@@ -4,7 +4,7 @@
 use crate::EstimationError;
 use core::ops::Range;
 use faer::{ColRef, MatRef};
-use selfmotion_model::check::check_col;
+use selfmotion_linalg::check::check_col;
 
 /// Positions of the estimator's state in its flat slice, for `n` joints and
 /// `p` parameters: `[φ̂ (p), R = Γ⁻¹ (p×p, column-major), P (n×p,
