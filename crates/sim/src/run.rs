@@ -1,7 +1,7 @@
 //! Running a closed loop to a recording: integrate, sample on a grid, tabulate.
 
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::record::{Table, column_names};
+use crate::record::{Table, column_names, recording_samples};
 use crate::{
     Control, Dopri5, Dopri5Options, Integrator, OdeSystem, Output, SimError, Stats, Trajectory,
 };
@@ -37,7 +37,9 @@ impl Recording {
 ///
 /// # Errors
 /// Only for bad arguments that prevent any integration (options, time span,
-/// sample interval, `y0` length); failures during the run go to the recording.
+/// sample interval, `y0` length) and for a recording larger than
+/// [`crate::MAX_RECORDED_VALUES`] ([`SimError::TooManySamples`], checked
+/// before anything is allocated); failures during the run go to the recording.
 pub fn simulate<P, D, T, S, R>(
     closed_loop: &mut ClosedLoop<P, D, T, S, R>,
     y0: &[f64],
@@ -53,8 +55,12 @@ where
     S: SubTask,
     R: Trajectory,
 {
+    let c = closed_loop.controller();
+    let columns = column_names(c.dof(), c.task_dim(), c.num_parameters()).len();
+    let count = recording_samples(t0, t1, sample_dt, closed_loop.dim() + columns)
+        .map_err(SimError::widen)?;
     let mut solver = Dopri5::new(closed_loop.dim(), options).map_err(SimError::widen)?;
-    let mut samples: Vec<(f64, Vec<f64>)> = Vec::new();
+    let mut samples: Vec<(f64, Vec<f64>)> = Vec::with_capacity(count);
     let result = solver.integrate(
         closed_loop,
         t0,
@@ -114,102 +120,4 @@ where
         }
     }
     (table, failure)
-}
-
-/// Runs `closed_loop` as a sampled-data loop from `y0` at `t0` to `t1` (s):
-/// the controller runs every `period` seconds (s, > 0; the last period may be
-/// shorter), its torque held over the period (zero-order hold) while the plant
-/// moves, and its own states advanced over the period by its ODE at the held
-/// measurement ([`ClosedLoop::hold`]). Each period is integrated by
-/// Dormand–Prince 5(4) (`options`), restarted at every sampling instant, where
-/// the held torque jumps. One row is recorded per sampling instant, with the
-/// diagnostics the controller computed there from its (possibly noisy)
-/// measurement; the loop is released at the end.
-///
-/// # Errors
-/// As [`simulate`]; a `period` that is not finite and `> 0` is
-/// [`SimError::InvalidSampleInterval`].
-pub fn simulate_sampled<P, D, T, S, R>(
-    closed_loop: &mut ClosedLoop<P, D, T, S, R>,
-    y0: &[f64],
-    t0: f64,
-    t1: f64,
-    period: f64,
-    options: Dopri5Options,
-) -> Result<Recording, SimError<LoopError>>
-where
-    P: Dynamics,
-    D: Dynamics,
-    T: TaskMap,
-    S: SubTask,
-    R: Trajectory,
-{
-    if !(period.is_finite() && period > 0.0) {
-        return Err(SimError::InvalidSampleInterval {
-            dt: period,
-            why: "the sampling period must be finite and > 0",
-        });
-    }
-    if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
-        return Err(SimError::InvalidTimeSpan { t0, t1 });
-    }
-    let dim = closed_loop.dim();
-    if y0.len() != dim {
-        return Err(SimError::Dimension {
-            what: "y0",
-            expected: dim,
-            got: y0.len(),
-        });
-    }
-    let mut solver = Dopri5::new(dim, options).map_err(SimError::widen)?;
-    let mut stats = Stats::default();
-    let c = closed_loop.controller();
-    let mut table = Table::new(column_names(c.dof(), c.task_dim(), c.num_parameters()));
-    let mut scratch = vec![0.0; dim];
-    let mut y = y0.to_vec();
-    let mut failure = None;
-    let mut k: u64 = 0;
-    loop {
-        let start = t0 + k as f64 * period;
-        // Each sampling instant: hold the measurement, record the row the
-        // controller computed from it, then move over the period.
-        let row = closed_loop
-            .hold(start, &y)
-            .and_then(|()| closed_loop.sample_row(start, &y, &mut scratch));
-        match row {
-            Ok(row) => {
-                table.push(row);
-            }
-            Err(source) => {
-                failure = Some(SimError::System { t: start, source });
-                break;
-            }
-        }
-        if t1 - start <= 1e-12 * period {
-            break;
-        }
-        let end = (t0 + (k + 1) as f64 * period).min(t1);
-        let mut last = None;
-        let outcome = solver.integrate(closed_loop, start, &y, end, Output::Steps, |t, state| {
-            last = Some((t, state.to_vec()));
-            Ok(Control::Continue)
-        });
-        let run = solver.stats();
-        stats.accepted_steps += run.accepted_steps;
-        stats.rejected_steps += run.rejected_steps;
-        stats.rhs_evaluations += run.rhs_evaluations;
-        if let Err(e) = outcome {
-            failure = Some(e);
-            break;
-        }
-        let Some((_, state)) = last else { break };
-        y = state;
-        k += 1;
-    }
-    closed_loop.release();
-    Ok(Recording {
-        table,
-        failure,
-        stats,
-    })
 }
