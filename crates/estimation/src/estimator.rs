@@ -37,6 +37,28 @@ use selfmotion_model::Dynamics;
 /// is allocated by [`Estimator::new`]; `evaluate` and `write_derivative`
 /// allocate nothing. The accessors return the values of the last successful
 /// `evaluate`.
+///
+/// # Filtered regressor: eq. (31) in the α-consistent form of ERRATA E2
+///
+/// Eq. (31) defines `Y_f` (n×p) by `Ẏ_f = −α Y_f + α Y(θ, θ̇, θ̈)`, `Y_f(t0) = 0`,
+/// which needs the unmeasured `θ̈`. With `Y(θ,θ̇,θ̈) = Y_M(θ,θ̈) + Y_N(θ,θ̇)` and
+/// `d/dt Y_M(θ, θ̇) = Y_Ṁ(θ,θ̇,θ̇) + Y_M(θ,θ̈)`, the filter is realised with a state
+/// `P` (n×p) as
+///
+/// ```text
+/// Y_f   = α (P + Y_M(θ, θ̇))
+/// Ṗ     = −Y_f − Y_Ṁ(θ, θ̇, θ̇) + Y_N(θ, θ̇)
+/// P(t0) = −Y_M(θ(t0), θ̇(t0))                      so Y_f(t0) = 0,
+/// ```
+///
+/// since then `Ẏ_f = α(Ṗ + Y_Ṁ(θ,θ̇,θ̇) + Y_M(θ,θ̈)) = −α Y_f + α Y`.
+///
+/// **Departure from the printed paper (ERRATA E2).** Appendix B, eqs. (B2)–(B4),
+/// sets `Y_f = P + B θ̇` and `Ṗ = −α Y_f − Ḃ θ̇ + A`, which gives
+/// `Ẏ_f = −α Y_f + Y`: eq. (31) only for `α = 1`. For any other `α` the filtered
+/// torque (32), which carries the `α`, no longer equals `Y_f φ` (A3) and the
+/// prediction error (34) is wrong. The form above is right for every `α > 0` and
+/// agrees with Appendix B at `α = 1` (the paper's run).
 #[derive(Debug)]
 pub struct Estimator {
     layout: StateLayout,

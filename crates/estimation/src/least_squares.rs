@@ -1,36 +1,4 @@
-//! Least-squares update with its information matrix, eqs. (46)–(48), and the
-//! constant-gain gradient law of the earlier works.
-//!
-//! Eq. (46) is `φ̂̇ = Γ Y_fᵀ M̂⁻ᵀ z = Γ Wᵀ z` with `W = M̂⁻¹ Y_f`; eq. (47) is
-//! `d/dt Γ⁻¹ = Wᵀ W`, equivalently (48) `Γ̇ = −Γ Wᵀ W Γ`.
-//!
-//! **Choice of state: the information matrix `R = Γ⁻¹`, integrated with (47).**
-//! `Ṙ = WᵀW` is positive semidefinite and linear in nothing but the data, so `R`
-//! only grows from the SPD `R(t0) = Γ(t0)⁻¹` and stays SPD under any integrator
-//! step with positive weights; it is stored symmetric (and `Ṙ` is computed
-//! exactly symmetric, so it stays so). Γ-products `Γ x = R⁻¹ x` go through a
-//! Cholesky factor of `R`. Integrating (48) instead is stiff where `M̂⁻¹` is
-//! large (its rate is quadratic in `Γ`, with the `M̂⁻²` weight of `WᵀW`, and
-//! its explicit steps can leave the SPD cone), while (47) is the same
-//! equation with a right-hand side independent of the state. Both describe the
-//! same `Γ(t)` in exact arithmetic.
-//!
-//! **The factor of `R` is recomputed every evaluation** (about p³/6 flops: at
-//! p = 77, faer's LLT takes about 10 µs of the Panda's 28 µs evaluation,
-//! `benches/panda.rs`). It cannot be kept between evaluations: each
-//! right-hand-side evaluation sees whatever `R` the integrator's stage holds,
-//! not an update of the last one. Integrating the factor `L` itself instead of
-//! `R` would avoid it, but `L̇` is not linear in the data and explicit steps no
-//! longer keep `R = LLᵀ` exactly the integral of `WᵀW ⪰ 0` (nor `L`
-//! nonsingular), which is what makes `R` stay SPD here; so `R` stays the state.
-//!
-//! **What the choice costs at large p.** Integrating `Γ` with (48) would need
-//! no factorization: `X = ΓWᵀ` and `Γ̇ = −XXᵀ` are two products. Measured here
-//! on 77×77 with faer, best of 15: 5.6 µs for `ΓWᵀ`, the lower triangle of
-//! `XXᵀ` and one `Γ`-product, against 18.2 µs for the LLT of `R`, the lower
-//! triangle of `WᵀW` and two solves. That form loses the property above (an
-//! explicit step can leave the SPD cone, and a `Γ` that did could not be
-//! detected without the factorization it saves).
+//! The least-squares update (46)–(48) and the gradient law; documented on [`Update`].
 
 use crate::EstimationError;
 use crate::spd_factor::SpdFactor;
@@ -42,6 +10,40 @@ use selfmotion_linalg::check::check_shape;
 use selfmotion_linalg::dense;
 
 /// The parameter update law.
+///
+/// Least-squares update with its information matrix, eqs. (46)–(48), and the
+/// constant-gain gradient law of the earlier works.
+///
+/// Eq. (46) is `φ̂̇ = Γ Y_fᵀ M̂⁻ᵀ z = Γ Wᵀ z` with `W = M̂⁻¹ Y_f`; eq. (47) is
+/// `d/dt Γ⁻¹ = Wᵀ W`, equivalently (48) `Γ̇ = −Γ Wᵀ W Γ`.
+///
+/// **Choice of state: the information matrix `R = Γ⁻¹`, integrated with (47).**
+/// `Ṙ = WᵀW` is positive semidefinite and linear in nothing but the data, so `R`
+/// only grows from the SPD `R(t0) = Γ(t0)⁻¹` and stays SPD under any integrator
+/// step with positive weights; it is stored symmetric (and `Ṙ` is computed
+/// exactly symmetric, so it stays so). Γ-products `Γ x = R⁻¹ x` go through a
+/// Cholesky factor of `R`. Integrating (48) instead is stiff where `M̂⁻¹` is
+/// large (its rate is quadratic in `Γ`, with the `M̂⁻²` weight of `WᵀW`, and
+/// its explicit steps can leave the SPD cone), while (47) is the same
+/// equation with a right-hand side independent of the state. Both describe the
+/// same `Γ(t)` in exact arithmetic.
+///
+/// **The factor of `R` is recomputed every evaluation** (about p³/6 flops: at
+/// p = 77, faer's LLT takes about 10 µs of the Panda's 28 µs evaluation,
+/// `benches/panda.rs`). It cannot be kept between evaluations: each
+/// right-hand-side evaluation sees whatever `R` the integrator's stage holds,
+/// not an update of the last one. Integrating the factor `L` itself instead of
+/// `R` would avoid it, but `L̇` is not linear in the data and explicit steps no
+/// longer keep `R = LLᵀ` exactly the integral of `WᵀW ⪰ 0` (nor `L`
+/// nonsingular), which is what makes `R` stay SPD here; so `R` stays the state.
+///
+/// **What the choice costs at large p.** Integrating `Γ` with (48) would need
+/// no factorization: `X = ΓWᵀ` and `Γ̇ = −XXᵀ` are two products. Measured here
+/// on 77×77 with faer, best of 15: 5.6 µs for `ΓWᵀ`, the lower triangle of
+/// `XXᵀ` and one `Γ`-product, against 18.2 µs for the LLT of `R`, the lower
+/// triangle of `WᵀW` and two solves. That form loses the property above (an
+/// explicit step can leave the SPD cone, and a `Γ` that did could not be
+/// detected without the factorization it saves).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Update {
     /// Least squares, eqs. (46)–(47): `φ̂̇ = Γ Wᵀ z`, `Ṙ = Wᵀ W` (`R = Γ⁻¹`).

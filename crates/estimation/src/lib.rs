@@ -17,19 +17,21 @@
 //! `V₁(t0) − V₁(t) = ½∫zᵀz` (C3). Departures from the printed paper, each
 //! documented where it happens:
 //! - the regressor filter is the α-consistent form of ERRATA E2
-//!   ([`filtered_regressor`]), not Appendix B's;
+//!   ([`Estimator`]), not Appendix B's;
 //! - the state holds the information matrix `R = Γ⁻¹` integrated with (47),
-//!   not `Γ` with (48) ([`least_squares`]);
+//!   not `Γ` with (48) ([`Update`]);
 //! - the update is projected onto an admissible set built from the model's
 //!   inertia certificate, which keeps `M̂` positive definite (Remark 4,
 //!   ERRATA E3, E6; [`AdmissibleSet`]); the paper's `φ̂(t0) = 0` is outside it
-//!   and rejected ([`projection`]).
+//!   and rejected ([`AdmissibleSet`]).
 //!
 //! [`Estimator`] assembles it all on one flat state `[φ̂, R, P, τ_f]`
 //! ([`StateLayout`]) for an integrator; it allocates only at construction.
 //! It factors `R` whenever `R` has changed, and reuses the factor while `R`
 //! keeps its bits (`Ṙ = 0`: the gradient law, or φ̂ on the admissible set's
 //! boundary), with the same results to the bit.
+//!
+//! Every public item has one path, the crate root; the modules are private.
 //!
 //! ```
 //! use faer::{Col, ColRef, Mat};
@@ -63,13 +65,13 @@
 //! ```
 #![allow(non_snake_case)]
 
-pub mod error;
-pub mod estimator;
-pub mod filtered_regressor;
-pub mod filtered_torque;
-pub mod least_squares;
-pub mod prediction_error;
-pub mod projection;
+mod error;
+mod estimator;
+mod filtered_regressor;
+mod filtered_torque;
+mod least_squares;
+mod prediction_error;
+mod projection;
 mod spd_factor;
 mod symmetric_eigen;
 

@@ -1,63 +1,4 @@
-//! Admissible parameter set and the smooth projection of the update (the
-//! paper's Remark 4; ERRATA E3 and E6).
-//!
-//! Without a projection `M̂ = M(θ; φ̂)` loses definiteness within about 0.35 s
-//! on the paper's arm (ERRATA E6), and eq. (33) has no `M̂⁻¹`. The set is built
-//! from the model's [`InertiaCertificate`]: blocks `B_k(φ) = Σᵢ φᵢ A_{k,i}`
-//! with `M(θ;φ) ⪰ scale · min_k λ_min(B_k(φ)) · I` for every `θ`. With a margin
-//! `μ > 0` and `H(φ) = (Σ_k tr B_k(φ)⁻¹)⁻¹` (the harmonic mean of all the
-//! blocks' eigenvalues, divided by their number),
-//!
-//! ```text
-//! S    = {φ : every B_k(φ) ≻ 0 and H(φ) ≥ μ}                 (convex)
-//! h(φ) = H(φ) − μ                                            (S = {h ≥ 0})
-//! ∇h   = (Σ_k tr(B_k⁻¹ A_{k,i} B_k⁻¹))_i / (Σ_k tr B_k⁻¹)²
-//! ```
-//!
-//! **Why this `h` and not `min_k λ_min(B_k) − μ`.** Every eigenvalue `λ` of
-//! every block satisfies `1/λ ≤ Σ tr B_k⁻¹`, so `H ≤ min_k λ_min(B_k)`
-//! (and `H ≥ min_k λ_min(B_k) / Σ_k dim B_k`): on `S`, `M(θ;φ̂) ⪰ scale · μ · I`
-//! for every `θ`, the same guarantee. `X ↦ (tr X⁻¹)⁻¹` is concave on positive
-//! definite matrices, so `h` is concave and `S` convex, as Ioannou and Sun's
-//! projection needs. Unlike `λ_min`, `H` is analytic on the positive definite
-//! cone: its gradient does not jump where two small eigenvalues cross. With
-//! `λ_min` the projection protected one eigenvalue at a time; when the two
-//! smallest eigenvalues of the paper arm's `K₀` met on the boundary (as they do
-//! when φ̂ is driven towards a scaled-down φ) the gradient switched between
-//! their eigenvectors at every step, `φ̂` slipped out of `S` (`h ≈ −1.6e-4`) and
-//! DOPRI5 stalled with steps of 3e-11 s. The price is a smaller set: for the
-//! paper's arm `H(φ) = 0.00568` against `λ_min(K₀(φ)) = 0.00611`. `H` is
-//! positively homogeneous of degree 1, so `∇Hᵀφ = H(φ) = h + μ > 0` on `S`
-//! and `∇h ≠ 0` there.
-//!
-//! **The projection** (least squares with projection in the manner of Ioannou
-//! and Sun, the paper's ref. 17), made Lipschitz with a boundary layer of width
-//! `ε > 0` so that adaptive integrators see no discontinuity. With the raw
-//! update `d = Γ Wᵀ z` and `c = clamp(1 − h/ε, 0, 1)`:
-//!
-//! ```text
-//! φ̂̇ = d − c · Γ∇h min(∇hᵀd, 0) / (∇hᵀΓ∇h)     (the outward part of d, scaled by c)
-//! Ṙ  = (1 − c) · WᵀW                           (eq. 47 for c = 0)
-//! ```
-//!
-//! Both are continuous in the state: the correction vanishes as `∇hᵀd → 0⁻`
-//! and as `h → ε`, and `Ṙ`'s factor depends on `h` only (scaling it only when
-//! `d` points outward, as the unsmoothed projection does, makes `Ṙ` jump where
-//! `∇hᵀd` changes sign, which stalled DOPRI5 on the boundary). Along the
-//! correction `ḣ = (1 − c) ∇hᵀd` for outward `d`, which is zero at `h = 0`: the
-//! outward part is removed entirely there and `S` is invariant. The
-//! information matrix stops growing in proportion to `c` (`Γ` stops shrinking
-//! in the boundary layer).
-//!
-//! **What survives of the Lyapunov argument (C2).** With `φ̃ = φ − φ̂` and
-//! `z = W φ̃` (34), `V̇₁ = −½|z|² − ½c|z|² − φ̃ᵀR(φ̂̇ − d)`, and
-//! `φ̃ᵀR(φ̂̇ − d) = −c (∇hᵀφ̃)(∇hᵀd)/(∇hᵀΓ∇h)`. By concavity
-//! `∇hᵀφ̃ ≥ h(φ) − h(φ̂)`, which is positive when `c > 0` (so `h(φ̂) < ε`) if the
-//! **true `φ` lies in `{h ≥ ε}`**. That is the requirement on the set: the true
-//! parameters must satisfy `H(φ) ≥ μ + ε`; then `V̇₁ ≤ −½|z|²`
-//! still holds and (C3) becomes an inequality while the projection acts. For the
-//! paper's arm `H(φ) ≈ 0.00568` and `H(½φ) ≈ 0.00284`, so `μ = ε = 0.001`
-//! admits both the true and the halved estimate.
+//! The admissible set of Remark 4 (ERRATA E3, E6); documented on [`AdmissibleSet`].
 
 use crate::EstimationError;
 use faer::reborrow::{Reborrow, ReborrowMut};
@@ -96,7 +37,67 @@ struct Entry {
 /// The admissible set `S = {φ : B_k(φ) ≻ 0 ∀k, (Σ_k tr B_k(φ)⁻¹)⁻¹ ≥ μ}` of an
 /// inertia certificate, with margin `μ` and boundary layer `ε`, and the
 /// constraint `h(φ) = (Σ_k tr B_k(φ)⁻¹)⁻¹ − μ ≤ min_k λ_min(B_k(φ)) − μ` with
-/// its gradient ([module docs](self)).
+/// its gradient.
+///
+/// # The set and the smooth projection of the update (Remark 4; ERRATA E3, E6)
+///
+/// Without a projection `M̂ = M(θ; φ̂)` loses definiteness within about 0.35 s
+/// on the paper's arm (ERRATA E6), and eq. (33) has no `M̂⁻¹`. The set is built
+/// from the model's [`InertiaCertificate`]: blocks `B_k(φ) = Σᵢ φᵢ A_{k,i}`
+/// with `M(θ;φ) ⪰ scale · min_k λ_min(B_k(φ)) · I` for every `θ`. With a margin
+/// `μ > 0` and `H(φ) = (Σ_k tr B_k(φ)⁻¹)⁻¹` (the harmonic mean of all the
+/// blocks' eigenvalues, divided by their number),
+///
+/// ```text
+/// S    = {φ : every B_k(φ) ≻ 0 and H(φ) ≥ μ}                 (convex)
+/// h(φ) = H(φ) − μ                                            (S = {h ≥ 0})
+/// ∇h   = (Σ_k tr(B_k⁻¹ A_{k,i} B_k⁻¹))_i / (Σ_k tr B_k⁻¹)²
+/// ```
+///
+/// **Why this `h` and not `min_k λ_min(B_k) − μ`.** Every eigenvalue `λ` of
+/// every block satisfies `1/λ ≤ Σ tr B_k⁻¹`, so `H ≤ min_k λ_min(B_k)`
+/// (and `H ≥ min_k λ_min(B_k) / Σ_k dim B_k`): on `S`, `M(θ;φ̂) ⪰ scale · μ · I`
+/// for every `θ`, the same guarantee. `X ↦ (tr X⁻¹)⁻¹` is concave on positive
+/// definite matrices, so `h` is concave and `S` convex, as Ioannou and Sun's
+/// projection needs. Unlike `λ_min`, `H` is analytic on the positive definite
+/// cone: its gradient does not jump where two small eigenvalues cross. With
+/// `λ_min` the projection protected one eigenvalue at a time; when the two
+/// smallest eigenvalues of the paper arm's `K₀` met on the boundary (as they do
+/// when φ̂ is driven towards a scaled-down φ) the gradient switched between
+/// their eigenvectors at every step, `φ̂` slipped out of `S` (`h ≈ −1.6e-4`) and
+/// DOPRI5 stalled with steps of 3e-11 s. The price is a smaller set: for the
+/// paper's arm `H(φ) = 0.00568` against `λ_min(K₀(φ)) = 0.00611`. `H` is
+/// positively homogeneous of degree 1, so `∇Hᵀφ = H(φ) = h + μ > 0` on `S`
+/// and `∇h ≠ 0` there.
+///
+/// **The projection** (least squares with projection in the manner of Ioannou
+/// and Sun, the paper's ref. 17), made Lipschitz with a boundary layer of width
+/// `ε > 0` so that adaptive integrators see no discontinuity. With the raw
+/// update `d = Γ Wᵀ z` and `c = clamp(1 − h/ε, 0, 1)`:
+///
+/// ```text
+/// φ̂̇ = d − c · Γ∇h min(∇hᵀd, 0) / (∇hᵀΓ∇h)     (the outward part of d, scaled by c)
+/// Ṙ  = (1 − c) · WᵀW                           (eq. 47 for c = 0)
+/// ```
+///
+/// Both are continuous in the state: the correction vanishes as `∇hᵀd → 0⁻`
+/// and as `h → ε`, and `Ṙ`'s factor depends on `h` only (scaling it only when
+/// `d` points outward, as the unsmoothed projection does, makes `Ṙ` jump where
+/// `∇hᵀd` changes sign, which stalled DOPRI5 on the boundary). Along the
+/// correction `ḣ = (1 − c) ∇hᵀd` for outward `d`, which is zero at `h = 0`: the
+/// outward part is removed entirely there and `S` is invariant. The
+/// information matrix stops growing in proportion to `c` (`Γ` stops shrinking
+/// in the boundary layer).
+///
+/// **What survives of the Lyapunov argument (C2).** With `φ̃ = φ − φ̂` and
+/// `z = W φ̃` (34), `V̇₁ = −½|z|² − ½c|z|² − φ̃ᵀR(φ̂̇ − d)`, and
+/// `φ̃ᵀR(φ̂̇ − d) = −c (∇hᵀφ̃)(∇hᵀd)/(∇hᵀΓ∇h)`. By concavity
+/// `∇hᵀφ̃ ≥ h(φ) − h(φ̂)`, which is positive when `c > 0` (so `h(φ̂) < ε`) if the
+/// **true `φ` lies in `{h ≥ ε}`**. That is the requirement on the set: the true
+/// parameters must satisfy `H(φ) ≥ μ + ε`; then `V̇₁ ≤ −½|z|²`
+/// still holds and (C3) becomes an inequality while the projection acts. For the
+/// paper's arm `H(φ) ≈ 0.00568` and `H(½φ) ≈ 0.00284`, so `μ = ε = 0.001`
+/// admits both the true and the halved estimate.
 ///
 /// Every buffer is allocated by [`AdmissibleSet::new`]; evaluations allocate
 /// nothing. A clone has its own buffers (a sampled-data controller keeps one

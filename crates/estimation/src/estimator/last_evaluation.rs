@@ -66,7 +66,7 @@ impl Estimator {
     }
 
     /// Constraint value `h(φ̂) = (Σ_k tr B_k(φ̂)⁻¹)⁻¹ − μ` of the last evaluation
-    /// ([`crate::projection`]).
+    /// ([`crate::AdmissibleSet`]).
     pub fn constraint(&self) -> f64 {
         self.h
     }
