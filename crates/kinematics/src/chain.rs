@@ -8,8 +8,8 @@ use faer::{ColMut, ColRef, MatMut};
 use nalgebra::Vector3;
 use num_dual::Dual64;
 use selfmotion_linalg::check::{check_col, check_shape};
+use selfmotion_model::JointKey;
 use selfmotion_model::chain::SerialChain;
-use selfmotion_model::joint_key::JointKey;
 
 /// Number of task coordinates of a [`ChainTaskMap`]: the tool position.
 const TASK_DIM: usize = 3;

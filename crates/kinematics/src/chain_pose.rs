@@ -8,8 +8,8 @@ use faer::{ColMut, ColRef, MatMut};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use num_dual::{Dual64, HyperDual64};
 use selfmotion_linalg::check::{check_col, check_shape};
+use selfmotion_model::JointKey;
 use selfmotion_model::chain::SerialChain;
-use selfmotion_model::joint_key::JointKey;
 use std::f64::consts::PI;
 
 /// Number of task coordinates of a [`ChainPoseMap`]: position and rotation vector.

@@ -5,8 +5,8 @@ use crate::{KinematicsError, TaskMap};
 use faer::{ColMut, ColRef, MatMut};
 use selfmotion_linalg::LinalgError;
 use selfmotion_linalg::check::{check_col, check_shape};
+use selfmotion_model::JointKey;
 use selfmotion_model::PlanarArm;
-use selfmotion_model::joint_key::JointKey;
 
 /// Which task coordinates a [`PlanarTaskMap`] returns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -7,7 +7,7 @@
 //!
 //! ```
 //! use faer::col;
-//! use selfmotion_model::joint_key::JointKey;
+//! use selfmotion_model::JointKey;
 //!
 //! let mut key = JointKey::new(2);
 //! let theta = col![0.1, 0.2];

@@ -30,8 +30,14 @@
 //! The shared numerics (argument checks, small dense kernels, symmetric
 //! eigen-solvers) are in the floor crate `selfmotion-linalg`, whose
 //! [`LinalgError`](selfmotion_linalg::LinalgError) converts into
-//! [`ModelError`] variant for variant. [`joint_key`] holds the key of the
+//! [`ModelError`] variant for variant. [`JointKey`] is the key of the
 //! workspaces' per-`θ` caches.
+//!
+//! One path per public item: the crate root, except the description of a
+//! spatial serial chain ([`chain::SerialChain`], its joints and bodies,
+//! Denavit–Hartenberg links, URDF import), which is the concept of the public
+//! module [`chain`]; the chain's dynamics, [`ChainDynamics`], is at the root
+//! beside the other models.
 //!
 //! # Example
 //! Build the paper's arm, evaluate `M` and the regressor, and check eq. (3),
@@ -74,14 +80,15 @@ mod certificate;
 pub mod chain;
 mod dynamics;
 mod error;
-pub mod joint_key;
+mod joint_key;
 mod paper_arm;
 mod planar_arm;
 
 pub use certificate::InertiaCertificate;
-pub use chain::{ChainDynamics, ChainWorkspace, Friction};
+pub use chain::dynamics::{ChainDynamics, ChainWorkspace, Friction};
 pub use dynamics::Dynamics;
 pub use error::ModelError;
+pub use joint_key::JointKey;
 pub use paper_arm::{PaperArm, PaperArmWorkspace};
 pub use planar_arm::{PlanarArm, PlanarArmWorkspace, PlanarLink, Plane};
 

@@ -6,8 +6,8 @@
 //! formulas, independently of [`PlanarArm`]: the tests check that the two
 //! derivations agree on the same robot.
 
+use crate::JointKey;
 use crate::absolute_angles::min_singular_value_squared;
-use crate::joint_key::JointKey;
 use crate::{Dynamics, InertiaCertificate, ModelError, PlanarArm, PlanarLink, Plane};
 use faer::reborrow::ReborrowMut;
 use faer::{Col, ColMut, ColRef, MatMut};

@@ -2,10 +2,10 @@
 //!
 //! The derivation and the parameter order are in the docs of [`PlanarArm`].
 
+use crate::JointKey;
 use crate::absolute_angles::{
     congruence, min_singular_value_squared, prefix_sum, suffix_sum, suffix_sum_columns,
 };
-use crate::joint_key::JointKey;
 use crate::{Dynamics, InertiaCertificate, ModelError};
 use faer::reborrow::ReborrowMut;
 use faer::{Col, ColMut, ColRef, Mat, MatMut};

@@ -16,7 +16,7 @@
 mod body;
 mod certificate;
 mod dh;
-mod dynamics;
+pub(crate) mod dynamics;
 mod frames;
 mod merge;
 mod regressor;
@@ -26,7 +26,7 @@ mod urdf;
 
 pub use body::RigidBody;
 pub use dh::{DhLink, dh_transform, modified_dh_transform};
-pub use dynamics::{ChainDynamics, ChainWorkspace, Friction};
+use dynamics::ChainDynamics;
 #[cfg(feature = "urdf")]
 pub use urdf::{MAX_URDF_BYTES, MAX_URDF_DEPTH, UrdfChain, UrdfOptions, UrdfWarning};
 

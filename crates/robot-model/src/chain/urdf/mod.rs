@@ -43,7 +43,7 @@ impl SerialChain {
     ///   specification; `<axis>` defaults to `1 0 0` and is normalised;
     /// - `<dynamics damping friction>` becomes [`Joint::damping`] and
     ///   [`Joint::coulomb`] (the Coulomb level enters `φ` only with
-    ///   [`super::Friction::ViscousAndCoulomb`]);
+    ///   [`crate::Friction::ViscousAndCoulomb`]);
     /// - a link's `<inertial>`: `origin xyz` is the centre of mass, `origin
     ///   rpy` the axes in which `<inertia>` (about the centre of mass) is
     ///   written, so the tensor becomes `R I Rᵀ` in the link frame; a link
