@@ -52,6 +52,10 @@
 //! [`ControlError::Estimation`]). They are the items of
 //! `selfmotion-estimation`, not copies.
 //!
+//! So are the math crates the API exposes, [`faer`] (every matrix view),
+//! [`nalgebra`] and [`num_dual`] (an [`Objective`]'s β), so that a user
+//! sub-task needs no direct dependency at a matching version.
+//!
 //! ## Example
 //! The paper's controller (section 7): its arm with ERRATA E1, the tip
 //! position (m = 2), joint-limit avoidance, one step from `φ̂(t0) = ½φ`:
@@ -210,3 +214,13 @@ pub use user_defined::{Objective, UserSubTask};
 
 // Deliberate re-exports: the estimation types of the controller's API (crate docs).
 pub use selfmotion_estimation::{AdmissibleSet, EstimationError, Estimator, StateLayout, Update};
+
+/// faer, whose matrix views ([`faer::ColRef`], [`faer::MatRef`], …) every
+/// controller step takes and writes: a downstream crate uses it from here, at
+/// the version this crate was built with, without a direct dependency.
+pub use faer;
+/// nalgebra, whose [`nalgebra::SVector`] carries `θ` into an [`Objective`].
+pub use nalgebra;
+/// num-dual, whose [`num_dual::DualNum`] an [`Objective`]'s β is written
+/// for (the automatic differentiation of [`UserSubTask`]).
+pub use num_dual;

@@ -9,8 +9,8 @@
 //! is O(N²), fine for the joint counts of an arm.
 //!
 //! ```
-//! use nalgebra::SVector;
-//! use num_dual::DualNum;
+//! use selfmotion_control::nalgebra::SVector;
+//! use selfmotion_control::num_dual::DualNum;
 //! use selfmotion_control::{Objective, SubTask, SubTaskEval, UserSubTask};
 //!
 //! /// β = Σ cos θᵢ: prefers joints near 0.

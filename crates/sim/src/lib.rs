@@ -102,3 +102,8 @@ pub use sampled::{
     simulate_sampled,
 };
 pub use trajectory::{CubicSpline, PaperTrajectory, SineTerm, SplineEnds, SumOfSines, Trajectory};
+
+/// faer, whose matrix views a [`Plant`] takes and returns ([`Plant::apply`],
+/// [`ModelPlant::parameters`]): a downstream crate uses it from here, at the
+/// version this crate was built with, without a direct dependency.
+pub use faer;
