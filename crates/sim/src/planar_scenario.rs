@@ -121,8 +121,8 @@ impl PlanarScenario {
     /// rejects it.
     pub fn build(&self) -> Result<(PlanarLoop, Vec<f64>), ScenarioError> {
         let arm = PlanarArm::new(&self.links, self.plane).map_err(LoopError::Plant)?;
-        let task = PlanarTaskMap::new(arm.lengths(), self.task)
-            .map_err(|e| LoopError::Control(e.into()))?;
+        let task =
+            PlanarTaskMap::from_arm(&arm, self.task).map_err(|e| LoopError::Control(e.into()))?;
         let limits =
             JointLimits::new(&self.limits_min, &self.limits_max).map_err(LoopError::Control)?;
         let phi = arm.parameters();
