@@ -127,7 +127,7 @@ fn controller(c: &mut Criterion) {
         })
         .collect();
     let arm = PlanarArm::new(&links, Plane::Horizontal).unwrap();
-    let task = PlanarTaskMap::new(arm.lengths(), PlanarTask::PositionAndOrientation).unwrap();
+    let task = PlanarTaskMap::from_arm(&arm, PlanarTask::PositionAndOrientation).unwrap();
     let limits = JointLimits::new(&[0.1; 7], &[3.0; 7]).unwrap();
     let (certificate, phi) = (arm.inertia_certificate(), arm.parameters());
     bench_step(

@@ -68,7 +68,7 @@ pub fn links(n: usize) -> Vec<PlanarLink> {
 pub fn planar(n: usize, plane: Plane, task: PlanarTask) -> (PlanarArm, PlanarTaskMap) {
     let links = links(n);
     let arm = PlanarArm::new(&links, plane).unwrap();
-    let map = PlanarTaskMap::new(arm.lengths(), task).unwrap();
+    let map = PlanarTaskMap::from_arm(&arm, task).unwrap();
     (arm, map)
 }
 
