@@ -122,3 +122,20 @@ pub trait Dynamics {
         out: MatMut<'_, f64>,
     ) -> Result<(), ModelError>;
 }
+
+/// Checks that an output buffer named `what` is `rows × cols`, the one shape
+/// check of every model's matrix outputs.
+pub(crate) fn check_output(
+    what: &'static str,
+    out: &MatMut<'_, f64>,
+    rows: usize,
+    cols: usize,
+) -> Result<(), ModelError> {
+    Ok(selfmotion_linalg::check::check_shape(
+        what,
+        out.nrows(),
+        out.ncols(),
+        rows,
+        cols,
+    )?)
+}

@@ -8,6 +8,7 @@
 
 use crate::JointKey;
 use crate::absolute_angles::min_singular_value_squared;
+use crate::dynamics::check_output;
 use crate::{Dynamics, InertiaCertificate, ModelError, PlanarArm, PlanarLink, Plane};
 use faer::reborrow::ReborrowMut;
 use faer::{Col, ColMut, ColRef, MatMut};
@@ -313,10 +314,6 @@ fn joint(what: &'static str, v: ColRef<'_, f64>) -> Result<[f64; 3], ModelError>
     Ok(to_array(v))
 }
 
-fn check_out(what: &'static str, out: &MatMut<'_, f64>, cols: usize) -> Result<(), ModelError> {
-    Ok(check_shape(what, out.nrows(), out.ncols(), 3, cols)?)
-}
-
 /// Checks `φ ∈ R⁹`.
 fn parameters(phi: ColRef<'_, f64>) -> Result<[f64; PaperArm::NUM_PARAMETERS], ModelError> {
     check_col("phi", phi, PaperArm::NUM_PARAMETERS)?;
@@ -374,7 +371,7 @@ impl Dynamics for PaperArm {
     ) -> Result<(), ModelError> {
         let t = ws.trig(theta)?;
         let v = joint("v", v)?;
-        check_out("regressor output", &out, Self::NUM_PARAMETERS)?;
+        check_output("regressor output", &out, 3, Self::NUM_PARAMETERS)?;
         inertia_regressor_of(1.0, t.c2, t.c23, t.c3, v, out);
         Ok(())
     }
@@ -389,7 +386,7 @@ impl Dynamics for PaperArm {
     ) -> Result<(), ModelError> {
         let t = ws.trig(theta)?;
         let dq = joint("dtheta", dtheta)?;
-        check_out("regressor output", &out, Self::NUM_PARAMETERS)?;
+        check_output("regressor output", &out, 3, Self::NUM_PARAMETERS)?;
         nonlinear_regressor_of(&t, dq, out);
         Ok(())
     }
@@ -406,7 +403,7 @@ impl Dynamics for PaperArm {
         let t = ws.trig(theta)?;
         let dq = joint("dtheta", dtheta)?;
         let v = joint("v", v)?;
-        check_out("regressor output", &out, Self::NUM_PARAMETERS)?;
+        check_output("regressor output", &out, 3, Self::NUM_PARAMETERS)?;
         let (one, c2, c23, c3) = inertia_rate_factors(&t, dq);
         inertia_regressor_of(one, c2, c23, c3, v, out);
         Ok(())
@@ -421,7 +418,7 @@ impl Dynamics for PaperArm {
     ) -> Result<(), ModelError> {
         let t = ws.trig(theta)?;
         let phi = parameters(phi)?;
-        check_out("matrix output", &out, 3)?;
+        check_output("matrix output", &out, 3, 3)?;
         write_mat(&inertia_of(&phi, &t), out);
         Ok(())
     }
@@ -456,7 +453,7 @@ impl Dynamics for PaperArm {
         let t = ws.trig(theta)?;
         let dq = joint("dtheta", dtheta)?;
         let phi = parameters(phi)?;
-        check_out("matrix output", &out, 3)?;
+        check_output("matrix output", &out, 3, 3)?;
         write_mat(&inertia_rate_of(&phi, &t, dq), out);
         Ok(())
     }

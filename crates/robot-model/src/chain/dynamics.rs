@@ -5,6 +5,7 @@ use super::SerialChain;
 use super::frames::{Frames, Real};
 use super::regressor::{BODY_PARAMETERS, body_regressor, inertia_matrix};
 use super::rnea::Rnea;
+use crate::dynamics::check_output;
 use crate::{Dynamics, ModelError};
 use faer::{Col, ColMut, ColRef, MatMut};
 use num_dual::Dual64;
@@ -252,7 +253,7 @@ impl ChainDynamics {
         mut out: MatMut<'_, f64>,
     ) -> Result<(), ModelError> {
         let n = self.dof();
-        self.check_out("regressor output", &out, self.num_parameters())?;
+        check_output("regressor output", &out, self.dof(), self.num_parameters())?;
         load(&mut ws.real, state, |i| state.theta[i]);
         out.fill(0.0);
         let at_rest = state.dtheta.is_none();
@@ -282,22 +283,6 @@ impl ChainDynamics {
             gravity: false,
         };
         load(&mut ws.dual, state, |i| Dual64::new(theta[i], dtheta[i]));
-    }
-
-    /// Checks an n×`cols` output buffer named `what`.
-    fn check_out(
-        &self,
-        what: &'static str,
-        out: &MatMut<'_, f64>,
-        cols: usize,
-    ) -> Result<(), ModelError> {
-        Ok(check_shape(
-            what,
-            out.nrows(),
-            out.ncols(),
-            self.dof(),
-            cols,
-        )?)
     }
 }
 
@@ -390,7 +375,7 @@ impl Dynamics for ChainDynamics {
         check_col("theta", theta, n)?;
         check_col("dtheta", dtheta, n)?;
         check_col("v", v, n)?;
-        self.check_out("regressor output", &out, self.num_parameters())?;
+        check_output("regressor output", &out, self.dof(), self.num_parameters())?;
         Self::load_dual(ws, theta, dtheta, Some(v));
         out.fill(0.0);
         body_regressor(&mut ws.dual, true, |j, c, value| out[(j, c)] = value.eps);
@@ -408,7 +393,7 @@ impl Dynamics for ChainDynamics {
         let n = self.dof();
         check_col("theta", theta, n)?;
         check_col("phi", phi, self.num_parameters())?;
-        self.check_out("matrix output", &out, n)?;
+        check_output("matrix output", &out, self.dof(), n)?;
         let state = State {
             theta,
             dtheta: None,
@@ -449,7 +434,7 @@ impl Dynamics for ChainDynamics {
         check_col("theta", theta, n)?;
         check_col("dtheta", dtheta, n)?;
         check_col("phi", phi, self.num_parameters())?;
-        self.check_out("matrix output", &out, n)?;
+        check_output("matrix output", &out, self.dof(), n)?;
         Self::load_dual(ws, theta, dtheta, None);
         out.fill(0.0);
         inertia_matrix(&mut ws.dual, body_parameters(phi), |j, k, value| {

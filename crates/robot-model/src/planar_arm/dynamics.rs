@@ -5,6 +5,7 @@ use super::pairs::{coriolis_pairs, inertia_pairs, inertia_rate_pairs};
 use super::{PlanarArm, Plane};
 use crate::JointKey;
 use crate::absolute_angles::{congruence, prefix_sum, suffix_sum, suffix_sum_columns};
+use crate::dynamics::check_output;
 use crate::{Dynamics, ModelError};
 use faer::reborrow::ReborrowMut;
 use faer::{ColMut, ColRef, Mat, MatMut};
@@ -32,22 +33,6 @@ impl PlanarArm {
             Plane::Horizontal => 0.0,
             Plane::Vertical { gravity } => gravity,
         }
-    }
-
-    /// Checks an n×`cols` output buffer named `what`.
-    fn check_out(
-        &self,
-        what: &'static str,
-        out: &MatMut<'_, f64>,
-        cols: usize,
-    ) -> Result<(), ModelError> {
-        Ok(check_shape(
-            what,
-            out.nrows(),
-            out.ncols(),
-            self.dof(),
-            cols,
-        )?)
     }
 }
 
@@ -105,7 +90,7 @@ impl Dynamics for PlanarArm {
         let (n, p) = (self.dof(), self.num_parameters());
         check_col("theta", theta, n)?;
         check_col("v", v, n)?;
-        self.check_out("regressor output", &out, p)?;
+        check_output("regressor output", &out, self.dof(), p)?;
         ws.load(theta, None);
         out.fill(0.0);
         prefix_sum(v, &mut ws.u);
@@ -129,7 +114,7 @@ impl Dynamics for PlanarArm {
         let (n, p) = (self.dof(), self.num_parameters());
         check_col("theta", theta, n)?;
         check_col("dtheta", dtheta, n)?;
-        self.check_out("regressor output", &out, p)?;
+        check_output("regressor output", &out, self.dof(), p)?;
         ws.load(theta, Some(dtheta));
         out.fill(0.0);
         for (o, w) in ws.u.iter_mut().zip(&ws.omega) {
@@ -162,7 +147,7 @@ impl Dynamics for PlanarArm {
         check_col("theta", theta, n)?;
         check_col("dtheta", dtheta, n)?;
         check_col("v", v, n)?;
-        self.check_out("regressor output", &out, p)?;
+        check_output("regressor output", &out, self.dof(), p)?;
         ws.load(theta, Some(dtheta));
         out.fill(0.0);
         prefix_sum(v, &mut ws.u);
@@ -183,7 +168,7 @@ impl Dynamics for PlanarArm {
         let n = self.dof();
         check_col("theta", theta, n)?;
         check_col("phi", phi, self.num_parameters())?;
-        self.check_out("matrix output", &out, n)?;
+        check_output("matrix output", &out, self.dof(), n)?;
         ws.load(theta, None);
         self.fill_pairs(&phi, inertia_pairs(&ws.cos_q, &ws.sin_q), out.rb_mut());
         for j in 0..n {
@@ -238,7 +223,7 @@ impl Dynamics for PlanarArm {
         check_col("theta", theta, n)?;
         check_col("dtheta", dtheta, n)?;
         check_col("phi", phi, self.num_parameters())?;
-        self.check_out("matrix output", &out, n)?;
+        check_output("matrix output", &out, self.dof(), n)?;
         ws.load(theta, Some(dtheta));
         let pairs = inertia_rate_pairs(&ws.cos_q, &ws.sin_q, &ws.omega);
         self.fill_pairs(&phi, pairs, out.rb_mut());
