@@ -12,11 +12,11 @@
 //!
 //! Run with `cargo run --example control_step`.
 
+use selfmotion_control::faer::{Col, Mat};
 use selfmotion_control::{
     AdmissibleSet, Controller, EstimatorChoice, Gains, JointLimits, Reference,
 };
 use selfmotion_kinematics::{PlanarTask, PlanarTaskMap};
-use selfmotion_model::faer::{Col, Mat};
 use selfmotion_model::{Dynamics, PlanarArm, PlanarLink, Plane};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
