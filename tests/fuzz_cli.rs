@@ -5,6 +5,8 @@
 //! default; run with
 //! `SELFMOTION_FUZZ_SECONDS=60 cargo test --workspace --test fuzz_cli -- --ignored --nocapture`.
 
+#[path = "fuzz_cases/cli.rs"]
+mod cli_case;
 #[path = "../crates/robot-model/tests/fuzz_support/mod.rs"]
 mod fuzz_support;
 #[allow(dead_code)]
@@ -13,8 +15,6 @@ mod options;
 #[allow(dead_code)]
 #[path = "../src/bin/selfmotion/states.rs"]
 mod states;
-
-use clap::Parser;
 
 #[test]
 #[ignore = "fuzzing: run on purpose, with a time budget"]
@@ -27,19 +27,7 @@ fn fuzz_states_file() {
     .iter()
     .map(|s| s.as_bytes().to_vec())
     .collect();
-    let cases = fuzz_support::run("states", &seeds, 10, |data| {
-        let Ok(text) = std::str::from_utf8(data) else {
-            return;
-        };
-        if let Ok(list) = states::parse(text) {
-            assert!(!list.is_empty() && list.len() <= states::MAX_STATES);
-            for state in &list {
-                if let Ok(checked) = state.check(3, |f| f.to_owned()) {
-                    assert!(checked.theta.iter().all(|v| v.is_finite()));
-                }
-            }
-        }
-    });
+    let cases = fuzz_support::run("states", &seeds, 10, cli_case::states_file);
     assert!(cases > 0);
 }
 
@@ -55,20 +43,6 @@ fn fuzz_command_line() {
     .iter()
     .map(|s| s.as_bytes().to_vec())
     .collect();
-    let cases = fuzz_support::run("command_line", &seeds, 10, |data| {
-        let Ok(text) = std::str::from_utf8(data) else {
-            return;
-        };
-        let args = std::iter::once("selfmotion").chain(text.split('\0'));
-        match options::Cli::try_parse_from(args) {
-            Ok(cli) => {
-                let options::Command::Inspect(args) = cli.command;
-                if let Ok(options) = args.options() {
-                    assert!(options.coulomb.is_none_or(|s| s.is_finite() && s > 0.0));
-                }
-            }
-            Err(e) => assert!(!e.to_string().is_empty()),
-        }
-    });
+    let cases = fuzz_support::run("command_line", &seeds, 10, cli_case::command_line);
     assert!(cases > 0);
 }

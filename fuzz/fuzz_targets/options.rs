@@ -1,8 +1,11 @@
-//! The `inspect` command line on arbitrary arguments (NUL-separated): clap,
-//! then the project's own checks (model choice, lists, `--lock`, `--coulomb`):
-//! errors, never panics.
+//! The `inspect` command line on arbitrary bytes (libFuzzer; arguments
+//! separated by NUL): clap, then the project's own checks; the case is the
+//! plain-loop fuzzer's (`tests/fuzz_cases/cli.rs`).
 #![no_main]
 
+#[path = "../../tests/fuzz_cases/cli.rs"]
+#[allow(dead_code)] // the other target's case
+mod cli_case;
 #[path = "../../src/bin/selfmotion/options.rs"]
 #[allow(dead_code)]
 mod options;
@@ -10,16 +13,4 @@ mod options;
 #[allow(dead_code)]
 mod states;
 
-use clap::Parser;
-use libfuzzer_sys::fuzz_target;
-
-fuzz_target!(|data: &[u8]| {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
-    };
-    let args = std::iter::once("selfmotion").chain(text.split('\0'));
-    if let Ok(cli) = options::Cli::try_parse_from(args) {
-        let options::Command::Inspect(args) = cli.command;
-        let _ = args.options();
-    }
-});
+libfuzzer_sys::fuzz_target!(|data: &[u8]| cli_case::command_line(data));

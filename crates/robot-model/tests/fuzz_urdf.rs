@@ -5,30 +5,10 @@
 
 mod fuzz_support;
 
-use selfmotion_model::chain::{SerialChain, UrdfOptions};
+#[path = "fuzz_cases/urdf.rs"]
+mod urdf_case;
 
-/// The reader on one input: a chain or an error, never a panic.
-fn read(data: &[u8]) {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
-    };
-    let tool = text
-        .rsplit("<link name=\"")
-        .next()
-        .and_then(|rest| rest.split('"').next())
-        .unwrap_or("tool");
-    for options in [
-        UrdfOptions::default(),
-        UrdfOptions::default().lock("j1", 0.0).lock("finger1", 0.01),
-    ] {
-        if let Ok(read) = SerialChain::from_urdf_str_with(text, tool, &options) {
-            assert!(read.chain.dof() >= 1);
-            for warning in &read.warnings {
-                assert!(!warning.to_string().is_empty());
-            }
-        }
-    }
-}
+use urdf_case::read;
 
 #[test]
 #[ignore = "fuzzing: run on purpose, with a time budget"]
