@@ -75,7 +75,7 @@ fn gram(c: &mut Criterion) {
 
 fn cholesky_factor(c: &mut Criterion) {
     let mut group = c.benchmark_group("cholesky factor");
-    for k in [3, 9, 16, 21, 24, 28, 32, 40, 48] {
+    for k in [3, 9, 11, 12, 13, 14, 16, 21, 24, 28, 32, 40, 48] {
         let a = spd(k);
         let mut l = Mat::<f64>::zeros(k, k);
         let mut buf = MemBuffer::new(llt::factor::cholesky_in_place_scratch::<f64>(

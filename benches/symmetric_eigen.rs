@@ -1,5 +1,5 @@
 //! The Jacobi eigen-solver of `selfmotion_linalg::symmetric_eigen` against
-//! faer's self-adjoint EVD on well-conditioned SPD matrices of sizes 3, 7, 8
+//! faer's self-adjoint EVD on well-conditioned SPD matrices of sizes 2 to 6, 8
 //! and 16, eigenvalues only and with eigenvectors: where the crossover lies;
 //! and `SmallestEigenvalue` (tridiagonal reduction + Laguerre), for when only
 //! `λ_min` is wanted.
@@ -24,7 +24,7 @@ fn spd(k: usize) -> Mat<f64> {
 
 fn symmetric_eigen(c: &mut Criterion) {
     let mut group = c.benchmark_group("symmetric eigen");
-    for k in [3, 7, 8, 16] {
+    for k in [2, 3, 4, 5, 6, 8, 16] {
         let a = spd(k);
         let mut work = a.clone();
         let mut values = Col::<f64>::zeros(k);

@@ -287,7 +287,11 @@ pub(crate) fn information_is_frozen(update: Update, weight: f64) -> bool {
 }
 
 /// Largest `p` for which [`information_rate`] uses [`dense::gram`] (measured
-/// crossover with faer's product: p = 12 to 16 for n = 2 to 7).
+/// crossover with faer's product: p = 12 to 16 for n = 2 to 7, an earlier
+/// measurement). `benches/dense.rs`, which times the 3×p case only, put the
+/// crossover at about p = 24 for n = 3 (2026-12-17: 408 against 504 ns at
+/// p = 20, 581 against 592 ns at 24); the bound is the one that holds for
+/// every n up to 7, so it stays at 12.
 const GRAM_DIM: usize = 12;
 
 /// Largest `p` for which [`information_rate`] forms the full `WᵀW` by faer's

@@ -17,10 +17,15 @@ pub(crate) struct NotPositiveDefinite {
 }
 
 /// Largest dimension factored by [`cholesky::factor_in_place`]; faer's blocked
-/// LLT above. Measured here (best of 7 × 20k): 38 against 64 ns at 3×3, 165
-/// against 184–259 ns at 9×9, 0.87–1.19 against 1.06–1.17 µs at 21×21, and
-/// faer ahead from about 32×32 (2.2 against 1.7–1.9 µs).
-const SMALL_DIM: usize = 24;
+/// LLT above. Measured with `benches/dense.rs` (criterion medians, two runs on
+/// the shared 2-core machine while other builds ran, 2026-12-17): ours ahead
+/// at 3×3 (50–78 against 131–133 ns), the two within the noise from 9×9 to
+/// 16×16 (0.94–1.03 against 0.70–0.93 µs at 16), faer ahead from 21×21
+/// (1.67–1.97 against 1.55–1.62 µs) and clearly from 28×28 (3.4 against 2.2
+/// µs). Until 2026-12-17 the bound was 24, from an earlier, unrecorded
+/// measurement; no shipped run has 17 to 24 parameters (the paper's arm has
+/// 9, the Panda 77).
+const SMALL_DIM: usize = 16;
 
 /// Largest dimension of a single-vector solve by [`cholesky::solve_in_place`]
 /// (measured here, one vector: 0.51 against faer's 0.75 µs at 32 rows, 1.98

@@ -5,9 +5,11 @@
 //!
 //! faer's blocked LLT carries a fixed cost per call that dominates at the
 //! sizes a controller step meets; these kernels do the same arithmetic
-//! without it (measured crossovers: the factorization at about 24×24, a
-//! single-vector solve at about 100 rows; `benches/dense.rs`). All are
-//! property-tested against faer.
+//! without it. Measured crossovers (`benches/dense.rs`, criterion medians
+//! with 1 s measurements on the shared, loaded 2-core machine, 2026-12-17):
+//! the factorization at about 16×16 (faer is ahead from 21×21 on), a
+//! single-vector solve at about 128 rows. All are property-tested against
+//! faer.
 //!
 //! ```
 //! use faer::{mat, Side};
@@ -33,9 +35,12 @@ use faer::{MatMut, MatRef};
 /// contiguous slices for column-major storage, else by the row-oriented
 /// (Cholesky–Banachiewicz) recurrence; both do the same operations in the
 /// same order, so they give the same bits. A column is scaled by the
-/// reciprocal of its pivot (one division per column, not per entry). Measured here against faer's
-/// blocked LLT: 38 against 64 ns at 3×3, 0.87–1.19 against 1.06–1.17 µs at
-/// 21×21; faer is ahead from about 32×32.
+/// reciprocal of its pivot (one division per column, not per entry).
+/// Measured against faer's blocked LLT (`benches/dense.rs`, each with a copy
+/// of the input; medians on the loaded shared machine, 2026-12-17): 58
+/// against 159 ns at 3×3, 0.38 against 0.43 µs at 9×9, 1.07 against 0.88 µs
+/// at 16×16, 2.06 against 1.82 µs at 21×21 and 3.8 against 2.2 µs at 32×32:
+/// faer is ahead from about 16×16.
 ///
 /// Every squared pivot is a diagonal entry of a Schur complement of `A`,
 /// hence `≥ λ_min(A)`; a pivot that is not finite and > 0 means `A` is not

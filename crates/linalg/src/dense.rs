@@ -8,7 +8,8 @@
 //! sizes a controller step meets (n ≤ 7 joints, p ≤ ~80 parameters, measured
 //! in the benches of `benches/controller.rs`). These kernels do the same
 //! arithmetic without that cost; faer remains the tool for larger products
-//! (measured crossover: the Gram matrix at about 12 columns). The Cholesky
+//! (measured crossover: the Gram matrix of a 3×p matrix at about p = 24;
+//! see [`gram`]). The Cholesky
 //! kernels are in [`cholesky`](crate::cholesky). All are property-tested
 //! against faer.
 //!
@@ -154,7 +155,12 @@ macro_rules! with_dot {
 ///
 /// Meant for the sizes of a controller step's small products (the paper
 /// arm's 3×9 `W`: a fifth of the instructions of faer's general product and
-/// its mirroring); faer's triangular product is the tool for large `p`.
+/// its mirroring). Measured for a 3×p `A` (`benches/dense.rs`, criterion
+/// medians with 1 s measurements on the shared, loaded 2-core machine,
+/// 2026-12-17): 113 ns against faer's general product's 333 ns (and its
+/// lower-triangular product's 588 ns) at p = 9, 203 against 366 ns at
+/// p = 12, 473 against 601 ns at p = 20, and 660 against 726 ns at p = 24,
+/// where the two meet; faer's products are the tool for larger `p`.
 ///
 /// # Errors
 /// [`LinalgError::Dimension`] if `out` is not p×p.

@@ -7,11 +7,15 @@
 //! calls it, on a failure path (to name `λ_min` of a matrix whose Cholesky
 //! factor failed). The per-evaluation smallest eigenvalues (`λ_min(JJᵀ)` for
 //! Remark 2, `λ_min(M̂)` for the diagnostics) use
-//! [`crate::smallest_eigenvalue`] instead. Measured here
-//! (`benches/symmetric_eigen.rs`, eigenvalues and vectors): Jacobi is about
-//! three times faster than faer's EVD at 3×3 (0.35 against 1.1 µs), whose
-//! fixed per-call cost dominates there, but slower from 8×8 on (6.5 against
-//! 4.1 µs); hence the bound of 4.
+//! [`crate::smallest_eigenvalue`] instead. Measured with
+//! `benches/symmetric_eigen.rs` (criterion medians, 2026-12-17, on the shared
+//! 2-core machine while other builds ran; eigenvalues and vectors): Jacobi is
+//! 2–4 times faster than faer's EVD up to 4×4 (121 against 484 ns at 2×2,
+//! 0.45 against 1.69 µs at 3×3, 0.86 against 1.45 µs at 4×4), whose fixed
+//! per-call cost dominates there, 1.3 times faster at 5×5 (1.9 against 2.5
+//! µs), and slower from 6×6 on (4.9 against 4.4 µs; 8.1 against 7.2 µs at
+//! 8×8, 69 against 18 µs at 16×16); hence the bound of 4, and faer for the
+//! estimator's n ≤ 7 joints above it.
 //!
 //! **Method.** Each rotation `A ← Rᵀ A R` in a plane `(p, q)` zeroes `a_pq`;
 //! a sweep visits every pair `p < q` once and rotates only where
@@ -345,9 +349,8 @@ fn sort_ascending(mut values: ColMut<'_, f64>, mut vectors: Option<MatMut<'_, f6
 }
 
 /// Largest dimension at which [`SymmetricEigen`] uses the Jacobi routine;
-/// above it, faer's self-adjoint EVD. Measured here (benches/symmetric_eigen.rs,
-/// eigenvalues and vectors): Jacobi 0.35 µs against faer's 1.1 µs at 3×3, but
-/// 6.5 against 4.1 µs at 8×8 and 48 against 8.6 µs at 16×16.
+/// above it, faer's self-adjoint EVD: the measured winners on each side (the
+/// module docs give the figures of `benches/symmetric_eigen.rs`).
 pub const JACOBI_MAX_DIM: usize = 4;
 
 /// A symmetric eigen-decomposition of a fixed size with every buffer owned:
