@@ -112,6 +112,7 @@ fn sampled_loop_converges_to_the_continuous_loop_at_first_order() {
     let reference = within(theta_at_checkpoints(&reference.table));
     let mut errors = Vec::new();
     let mut filter = Vec::new();
+    let mut filter_all = Vec::new();
     for period in [2e-3, 1e-3, 5e-4] {
         let (run, cuts) = run_parts(paper_parts(), T1, period);
         assert!(run.completed(), "period {period}: {:?}", run.failure);
@@ -131,11 +132,14 @@ fn sampled_loop_converges_to_the_continuous_loop_at_first_order() {
         );
         errors.push(error);
         filter.push(a3);
+        filter_all.push(a3_all);
     }
     // Halving the period halves both (first order), within ±25 %, until the
-    // projection first acts (after it, the steps cut to the boundary make
-    // (A3) bursty: measured max over [0, 1] s 2.5e-3, 2.6e-3, 3.4e-3).
-    for pair in [errors.as_slice(), filter.as_slice()] {
+    // projection first acts; (A3) also over the whole run, projection
+    // included (measured max over [0, 1] s: 2.5e-3, 1.3e-3, 7.7e-4). Before
+    // steps that leave the set were returned to its boundary (they were only
+    // cut, which stops φ̂ there) it did not converge: 2.5e-3, 2.6e-3, 3.4e-3.
+    for pair in [errors.as_slice(), filter.as_slice(), filter_all.as_slice()] {
         for w in pair.windows(2) {
             let ratio = w[0] / w[1];
             assert!((1.5..=2.5).contains(&ratio), "ratio {ratio} in {pair:?}");

@@ -18,24 +18,36 @@
 //!   `c`; `0` for the gradient law), `W_k = M̂_k⁻¹ Y_f,k`. The increment is
 //!   positive semidefinite, so `R` stays symmetric positive definite for
 //!   every `h`.
-//! - **Estimate, linearly implicit Euler.** With `W` held at `W_k`, the
-//!   update (46) `φ̂̇ = Γ Wᵀ (b − W φ̂)` (`z = b − W φ̂`, `b = M̂⁻¹ τ_f`) is
+//! - **Estimate, linearly implicit Euler.** With `W` and `Γ = R_k⁻¹` held,
+//!   the update (46) `φ̂̇ = Γ Wᵀ (b − W φ̂)` (`z = b − W φ̂`, `b = M̂⁻¹ τ_f`) is
 //!   linear in `φ̂`; its backward-Euler step is `δ = h A⁻¹ W_kᵀ z_k` with
-//!   `A = R_k + h (1 − c) W_kᵀ W_k` (`= R_{k+1}` for least squares, where this
-//!   is recursive least squares in information form, `R_{k+1} φ̂_{k+1} =
-//!   R_k φ̂_k + h W_kᵀ b_k`). The projection of Remark 4 acts on it as on the
-//!   continuous rate, with the step's metric `A⁻¹` in place of `Γ`: when
-//!   `c > 0` and `∇hᵀδ < 0`, `δ ← δ − c (∇hᵀδ / ∇hᵀA⁻¹∇h) A⁻¹∇h` (`∇h` at
-//!   `φ̂_k`), so that at `c = 1` the step is tangent to the boundary. Then
-//!   `φ̂_{k+1} = φ̂_k + δ`.
+//!   `A = R_k + h W_kᵀ W_k` (`= R_{k+1}` for least squares outside the
+//!   boundary layer, `c = 0`, where this is recursive least squares in
+//!   information form, `R_{k+1} φ̂_{k+1} = R_k φ̂_k + h W_kᵀ b_k`). `A` keeps
+//!   the full `WᵀW` also where `c > 0` stops `R` from growing, so that the
+//!   step stays implicit in the estimate's stiff directions. The projection
+//!   of Remark 4 acts on it as on the continuous rate, with the step's metric
+//!   `A⁻¹` in place of `Γ`: when `c > 0` and `∇hᵀδ < 0`,
+//!   `δ ← δ − c (∇hᵀδ / ∇hᵀA⁻¹∇h) A⁻¹∇h` (`∇h` at `φ̂_k`), so that at `c = 1`
+//!   the step is tangent to the boundary. Then `φ̂_{k+1} = φ̂_k + δ`.
 //!
-//! **The admissible set.** A discrete step can cross the projection's
-//! boundary layer in one period (the continuous projection removes the
-//! outward part of the rate only as `φ̂` reaches the boundary). So a step
-//! that would leave `S = {h(φ̂) ≥ 0}` is cut back along itself to the
-//! boundary: `φ̂_{k+1} = φ̂_k + λ Δ` with the largest `λ ∈ [0, 1]` found by
-//! [`BISECTIONS`] bisections of `h` (`S` is convex and `φ̂_k ∈ S`), and
-//! `φ̂` never leaves `S`. Counted by [`crate::SampledController::boundary_cuts`].
+//! **The admissible set.** A discrete step can leave `S = {h(φ̂) ≥ 0}`: in
+//! one period it can cross the projection's boundary layer, and a step
+//! tangent to the boundary of the convex `S` leaves it by its curvature,
+//! `O(h²)`. Such a step is returned to the boundary by Newton steps on `h`
+//! along `A⁻¹∇h` (the direction of the projection onto `S` in the metric
+//! `A`; at most [`RETURN_ITERATIONS`]), so that `φ̂` slides along the
+//! boundary as the continuous projection makes it do; what is then still
+//! outside (`h` concave: a few ulps) is cut back along the step,
+//! `φ̂_{k+1} = φ̂_k + λ Δ` with the largest `λ ∈ [0, 1]` found by
+//! [`BISECTIONS`] bisections of `h` (`φ̂_k ∈ S`), and `φ̂` never leaves `S`.
+//! Counted by [`crate::SampledController::boundary_cuts`]. Cutting alone (as
+//! until 2026-12-17) stops `φ̂` on the boundary (`λ ≈ 0` for a tangent
+//! step) while the continuous `φ̂` slides on: on the Panda the sampled loop
+//! then converged, as the period shrank, to another closed loop than the
+//! continuous one (tracking error 10 % larger at 0.4 s at every period from
+//! 0.1 to 1 ms) and diverged at t ≈ 0.40 s; with the return it follows the
+//! continuous loop at 0.1 ms (‖e‖ within 0.3 % of it at 1 s, 1.4 % at 2 s).
 //!
 //! **Order and stability.** First order in `h` (the estimate and `R`; the
 //! filters are exact). For a held `W` and exact data `b = W φ` the parameter
@@ -49,28 +61,32 @@
 //! **Departure from the paper**, which is continuous-time: the estimate's
 //! weight `M̂⁻¹` and `W` are held over the period (evaluated at `φ̂_k`, `θ_k`).
 //!
-//! **Known limit (diagnosis not yet verified).** The torque's `u2` (35)
-//! still uses the continuous-time
-//! rate `φ̂̇` of [`crate::Controller::step`], while `φ̂` moves by the
-//! implicit (and possibly cut) step `δ/h`; the two agree where the
-//! estimator is not stiff (the paper's arm: the sampled loop converges to
-//! the continuous one at first order), but not on the Panda's boundary
-//! layer, where the estimate's stiff directions make them differ: its
-//! sampled loop diverges at t ≈ 0.40 s at every period from 0.1 to 1 ms
-//! from `Γ(t0) = 0.02·I` (measured), and at 0.10 s from `Γ(t0) = I`. A `u2`
-//! built from the discrete step is the consistent form (not done).
+//! **Known limit (not yet diagnosed).** The torque's `u2` (35) uses the
+//! continuous-time rate `φ̂̇` of [`crate::Controller::step`], while `φ̂`
+//! moves by the implicit step `δ/h`; they agree to `O(h)`. On the Panda
+//! (the demo's scenario, `Γ(t0) = 0.02·I`) the sampled loop diverges at
+//! t ≈ 0.33–0.39 s at periods of 0.25, 0.5, 1 and 2 ms, while at 0.1 ms it
+//! follows the continuous loop (measured to 2 s). Making `u2` use the
+//! implicit step's rate `(R + hWᵀW)⁻¹Wᵀz` did not move the divergence
+//! (tried, not kept), so the estimate's stiffness is not its cause.
 
 use crate::SampledError;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Col, ColRef, Mat, Par};
-use selfmotion_estimation::{AdmissibleSet, StateLayout, Update};
+use selfmotion_estimation::{AdmissibleSet, StateLayout};
+
+use selfmotion_linalg::dense::gemv;
 
 /// Bisections of a step cut back to the admissible set's boundary: `λ` to
 /// `2⁻³⁰ ≈ 1e-9` of the step.
 pub const BISECTIONS: usize = 30;
-use selfmotion_linalg::dense::gemv;
+
+/// Newton iterations on `h` that return a step which left the admissible set
+/// to its boundary along `A⁻¹∇h` (module docs); quadratic convergence makes
+/// the residual `h` a few ulps after three or four.
+pub const RETURN_ITERATIONS: usize = 6;
 
 /// What one period's advance needs from the controller evaluation at its
 /// start, copied so that a later failed evaluation cannot change it.
@@ -105,7 +121,6 @@ impl PeriodStart {
 pub(crate) struct DiscreteUpdate {
     layout: StateLayout,
     alpha: f64,
-    update: Update,
     /// `A = R_k + h (1 − c) WᵀW`, then its Cholesky factor (p×p).
     system: Mat<f64>,
     /// `W_kᵀ z_k`, then `δ / h` (p).
@@ -121,19 +136,12 @@ pub(crate) struct DiscreteUpdate {
 }
 
 impl DiscreteUpdate {
-    pub(crate) fn new(
-        layout: StateLayout,
-        p: usize,
-        alpha: f64,
-        update: Update,
-        set: AdmissibleSet,
-    ) -> Self {
+    pub(crate) fn new(layout: StateLayout, p: usize, alpha: f64, set: AdmissibleSet) -> Self {
         let req = llt::factor::cholesky_in_place_scratch::<f64>(p, Par::Seq, Default::default())
             .or(llt::solve::solve_in_place_scratch::<f64>(p, 1, Par::Seq));
         Self {
             layout,
             alpha,
-            update,
             system: Mat::zeros(p, p),
             step: Col::zeros(p),
             gradient_step: Col::zeros(p),
@@ -158,6 +166,40 @@ impl DiscreteUpdate {
         self.set
             .evaluate(self.candidate.as_ref())
             .is_ok_and(|h| h >= 0.0)
+    }
+
+    /// Moves `candidate`, outside the set where `h` is defined, back to the
+    /// boundary by Newton steps on `h` along `A⁻¹∇h` (the direction of the
+    /// projection in the metric `A`; `A`'s factor is in `system`), and
+    /// replaces `step` by `(candidate − φ̂_k)/h`. Stops at the first iterate
+    /// with `h ≥ 0`, where `h` is undefined, or after [`RETURN_ITERATIONS`];
+    /// the caller cuts what is still outside. `h` is concave, so each Newton
+    /// step lands on or just outside the boundary.
+    fn return_to_boundary(&mut self, phi_k: &[f64], h: f64) {
+        for _ in 0..RETURN_ITERATIONS {
+            let value = match self.set.evaluate(self.candidate.as_ref()) {
+                Ok(value) if value < 0.0 => value,
+                _ => break,
+            };
+            self.gradient_step.copy_from(self.set.gradient());
+            llt::solve::solve_in_place(
+                self.system.as_ref(),
+                self.gradient_step.as_mut().as_mat_mut(),
+                Par::Seq,
+                MemStack::new(&mut self.llt_buf),
+            );
+            let curvature = dot(self.set.gradient(), self.gradient_step.as_ref());
+            if !(curvature > 0.0 && curvature.is_finite()) {
+                break;
+            }
+            let scale = -value / curvature;
+            for i in 0..phi_k.len() {
+                self.candidate[i] += scale * self.gradient_step[i];
+            }
+        }
+        for (i, &value) in phi_k.iter().enumerate() {
+            self.step[i] = (self.candidate[i] - value) / h;
+        }
     }
 
     /// Writes into `next` the state a period of `h` seconds after `state`
@@ -189,23 +231,21 @@ impl DiscreteUpdate {
         for (k, i) in l.filtered_torque().enumerate() {
             next[i] = applied[k] + (state[i] - applied[k]) * (1.0 + decay);
         }
-        // R_{k+1} = R_k + h Ṙ_k, and A.
+        // R_{k+1} = R_k + h Ṙ_k, and A = R_k + h WᵀW.
         let info = l.information();
         for (idx, i) in info.clone().enumerate() {
             next[i] = state[i] + h * rate[i];
-            self.system[(idx % p.max(1), idx / p.max(1))] = next[i];
+            self.system[(idx % p.max(1), idx / p.max(1))] = state[i];
         }
-        if self.update == Update::Gradient {
-            let w = start.weighted_regressor.as_ref();
-            matmul(
-                self.system.as_mut(),
-                Accum::Add,
-                w.transpose(),
-                w,
-                h * (1.0 - start.projection_weight),
-                Par::Seq,
-            );
-        }
+        let w = start.weighted_regressor.as_ref();
+        matmul(
+            self.system.as_mut(),
+            Accum::Add,
+            w.transpose(),
+            w,
+            h,
+            Par::Seq,
+        );
         // δ = h A⁻¹ W_kᵀ z_k, projected in the metric A⁻¹.
         let w = start.weighted_regressor.as_ref();
         gemv(
@@ -256,6 +296,10 @@ impl DiscreteUpdate {
         let phi_k = &state[l.parameters()];
         let mut lambda = 1.0;
         if !self.inside(phi_k, h) {
+            self.return_to_boundary(phi_k, h);
+            self.cuts += 1;
+        }
+        if !self.inside(phi_k, h) {
             let (mut inside, mut outside) = (0.0, 1.0);
             for _ in 0..BISECTIONS {
                 let mid = 0.5 * (inside + outside);
@@ -266,7 +310,6 @@ impl DiscreteUpdate {
                 }
             }
             lambda = inside;
-            self.cuts += 1;
         }
         for (k, i) in l.parameters().enumerate() {
             next[i] = state[i] + lambda * h * self.step[k];

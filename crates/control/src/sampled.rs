@@ -166,7 +166,6 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> SampledController<D, T, S> {
                 layout,
                 p,
                 settings.alpha,
-                settings.update,
                 controller.estimator().admissible_set().clone(),
             ),
             state: state.to_vec(),
