@@ -1,6 +1,8 @@
 //! Project tasks. `cargo xtask reproduce` reproduces the simulation of
 //! Tatlicioglu et al. (2009), section 7; `cargo xtask reproduce --help` says how.
 //! `cargo xtask demo` runs the 7-joint Panda end to end (`cargo xtask demo --help`).
+//! `cargo xtask validate` installs MuJoCo and runs the Panda's validation
+//! ladder against it (`cargo xtask validate --help`).
 //!
 //! Each task is a module with the same split: its options, its runs, its
 //! report, and the command that joins them (`reproduce/`, `demo/`); what
@@ -11,6 +13,7 @@ mod demo;
 mod figures;
 mod output;
 mod reproduce;
+mod validate;
 mod verdict;
 
 use clap::error::ErrorKind;
@@ -31,6 +34,8 @@ enum Task {
     Reproduce(reproduce::ReproduceArgs),
     /// The 7-joint Panda end to end
     Demo(demo::DemoArgs),
+    /// The Panda against MuJoCo, over a ladder of model mismatch (installs MuJoCo)
+    Validate(validate::ValidateArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,6 +46,7 @@ fn main() -> ExitCode {
     let result = match &cli.task {
         Task::Reproduce(args) => reproduce::reproduce(args),
         Task::Demo(args) => demo::demo(args),
+        Task::Validate(args) => validate::validate(args),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,
