@@ -109,7 +109,8 @@ fn summarize(table: &Table, limits: &[[f64; 2]], failure: Option<String>) -> Str
         .filter(|r| (0..7).all(|i| limits[i][0] < r[th + i] && r[th + i] < limits[i][1]))
         .count() as f64
         / rows.len().max(1) as f64;
-    let peak = rows
+    // The last row's `applied_tau` is the command (no period follows it).
+    let peak = rows[..rows.len().saturating_sub(1)]
         .iter()
         .flat_map(|r| r[tau..tau + 7].iter().map(|v| v.abs()))
         .fold(0.0, f64::max);
