@@ -2,8 +2,9 @@
 //! inertial parameters: [`ChainDynamics`].
 
 use super::SerialChain;
+use super::crba::Crba;
 use super::frames::{Frames, Real};
-use super::regressor::{BODY_PARAMETERS, body_regressor, inertia_matrix};
+use super::regressor::{BODY_PARAMETERS, body_regressor};
 use super::rnea::Rnea;
 use crate::dynamics::check_output;
 use crate::{Dynamics, ModelError};
@@ -48,7 +49,8 @@ pub enum Friction {
 /// - `Y_Ṁ(θ, θ̇, v)` and `Ṁ`: the same recursions on dual numbers at
 ///   `θ + ε θ̇`, whose `ε` part is the derivative along `θ̇` (exact, not a
 ///   finite difference);
-/// - `M(θ;φ) = Σ_i J_iᵀ I_i(π_i) J_i` with `J_i` the body Jacobians;
+/// - `M(θ;φ)`: the composite-rigid-body algorithm (Featherstone 2008,
+///   ch. 6) in the base frame, O(n²); `Ṁ` is the same on dual numbers;
 /// - [`ChainDynamics::inverse_dynamics`] and `N`: Featherstone's recursive
 ///   Newton–Euler algorithm in 6×6 Plücker form, written independently of the
 ///   regressor.
@@ -60,12 +62,14 @@ pub struct ChainDynamics {
     friction: Friction,
 }
 
-/// Scratch memory of a [`ChainDynamics`]: body frames in `f64` and in dual
-/// numbers, and the RNEA's buffers.
+/// Scratch memory of a [`ChainDynamics`]: body frames and CRBA buffers in
+/// `f64` and in dual numbers, and the RNEA's buffers.
 #[derive(Debug, Clone)]
 pub struct ChainWorkspace {
     real: Frames<f64>,
     dual: Frames<Dual64>,
+    crba: Crba<f64>,
+    crba_dual: Crba<Dual64>,
     rnea: Rnea,
     q: Vec<f64>,
     dq: Vec<f64>,
@@ -93,6 +97,15 @@ fn load<T: Real>(frames: &mut Frames<T>, state: State<'_>, position: impl Fn(usi
         frames.ddq[i] = value(state.ddtheta, i);
     }
     frames.forward(state.gravity);
+}
+
+/// Loads `q_i = position(i)` into `frames` and poses the bodies (no velocities
+/// or accelerations: all that `M` needs).
+fn load_positions<T: Real>(frames: &mut Frames<T>, position: impl Fn(usize) -> T) {
+    for i in 0..frames.dof() {
+        frames.q[i] = position(i);
+    }
+    frames.pose();
 }
 
 impl ChainDynamics {
@@ -269,17 +282,17 @@ impl ChainDynamics {
         Ok(())
     }
 
-    /// Loads the dual frames at `θ + ε θ̇` with `q̇ = 0`, `q̈ = v` (or 0), no gravity.
+    /// Loads the dual frames at `θ + ε θ̇` with `q̇ = 0`, `q̈ = v`, no gravity.
     fn load_dual(
         ws: &mut ChainWorkspace,
         theta: ColRef<'_, f64>,
         dtheta: ColRef<'_, f64>,
-        v: Option<ColRef<'_, f64>>,
+        v: ColRef<'_, f64>,
     ) {
         let state = State {
             theta,
             dtheta: None,
-            ddtheta: v,
+            ddtheta: Some(v),
             gravity: false,
         };
         load(&mut ws.dual, state, |i| Dual64::new(theta[i], dtheta[i]));
@@ -311,6 +324,8 @@ impl Dynamics for ChainDynamics {
         ChainWorkspace {
             real: Frames::new(&self.chain),
             dual: Frames::new(&self.chain),
+            crba: Crba::new(n),
+            crba_dual: Crba::new(n),
             rnea: Rnea::new(n),
             q: vec![0.0; n],
             dq: vec![0.0; n],
@@ -376,13 +391,14 @@ impl Dynamics for ChainDynamics {
         check_col("dtheta", dtheta, n)?;
         check_col("v", v, n)?;
         check_output("regressor output", &out, self.dof(), self.num_parameters())?;
-        Self::load_dual(ws, theta, dtheta, Some(v));
+        Self::load_dual(ws, theta, dtheta, v);
         out.fill(0.0);
         body_regressor(&mut ws.dual, true, |j, c, value| out[(j, c)] = value.eps);
         Ok(())
     }
 
-    /// `M(θ;φ) = Σ_i J_iᵀ I_i(π_i) J_i` (friction parameters do not enter).
+    /// `M(θ;φ)` by the composite-rigid-body algorithm (Featherstone 2008,
+    /// ch. 6; friction parameters do not enter), exactly symmetric.
     fn inertia(
         &self,
         ws: &mut ChainWorkspace,
@@ -394,18 +410,12 @@ impl Dynamics for ChainDynamics {
         check_col("theta", theta, n)?;
         check_col("phi", phi, self.num_parameters())?;
         check_output("matrix output", &out, self.dof(), n)?;
-        let state = State {
-            theta,
-            dtheta: None,
-            ddtheta: None,
-            gravity: false,
-        };
-        load(&mut ws.real, state, |i| theta[i]);
-        out.fill(0.0);
-        inertia_matrix(&mut ws.real, body_parameters(phi), |j, k, value| {
-            out[(j, k)] += value;
-        });
-        symmetrize(out);
+        load_positions(&mut ws.real, |i| theta[i]);
+        ws.crba
+            .inertia_matrix(&ws.real, body_parameters(phi), |j, k, value| {
+                out[(j, k)] = value;
+                out[(k, j)] = value;
+            });
         Ok(())
     }
 
@@ -421,7 +431,8 @@ impl Dynamics for ChainDynamics {
         self.rnea(ws, theta, dtheta, None, phi, out)
     }
 
-    /// `Ṁ(θ,θ̇;φ) = d/dε M(θ + ε θ̇; φ)` at `ε = 0`, on dual numbers.
+    /// `Ṁ(θ,θ̇;φ) = d/dε M(θ + ε θ̇; φ)` at `ε = 0`: the CRBA of
+    /// [`Dynamics::inertia`] on dual numbers.
     fn inertia_rate(
         &self,
         ws: &mut ChainWorkspace,
@@ -435,21 +446,12 @@ impl Dynamics for ChainDynamics {
         check_col("dtheta", dtheta, n)?;
         check_col("phi", phi, self.num_parameters())?;
         check_output("matrix output", &out, self.dof(), n)?;
-        Self::load_dual(ws, theta, dtheta, None);
-        out.fill(0.0);
-        inertia_matrix(&mut ws.dual, body_parameters(phi), |j, k, value| {
-            out[(j, k)] += value.eps;
-        });
-        symmetrize(out);
+        load_positions(&mut ws.dual, |i| Dual64::new(theta[i], dtheta[i]));
+        ws.crba_dual
+            .inertia_matrix(&ws.dual, body_parameters(phi), |j, k, value| {
+                out[(j, k)] = value.eps;
+                out[(k, j)] = value.eps;
+            });
         Ok(())
-    }
-}
-
-/// Copies the upper triangle of the square `m` into its lower triangle.
-fn symmetrize(mut m: MatMut<'_, f64>) {
-    for k in 0..m.ncols() {
-        for j in 0..k {
-            m[(k, j)] = m[(j, k)];
-        }
     }
 }

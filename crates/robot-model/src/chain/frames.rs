@@ -187,9 +187,9 @@ impl<T: Real> Frames<T> {
         }
     }
 
-    /// Poses and joint subspaces of every body from `q`, unless they are
-    /// those of the same `q` already.
-    fn pose(&mut self) {
+    /// Poses and joint subspaces of every body from the loaded `q`, unless
+    /// they are those of the same `q` already.
+    pub fn pose(&mut self) {
         let n = self.dof();
         if self.posed && (0..n).all(|i| self.q[i].same_bits(&self.posed_q[i])) {
             return;

@@ -15,6 +15,7 @@
 
 mod body;
 mod certificate;
+mod crba;
 mod dh;
 pub(crate) mod dynamics;
 mod frames;

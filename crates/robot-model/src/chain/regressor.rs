@@ -1,6 +1,6 @@
 //! The joint-torque regressor of a serial chain (Atkeson, An and Hollerbach
-//! 1986) and its inertia matrix, from the body-frame kinematics of
-//! [`Frames`], generic over the scalar.
+//! 1986), from the body-frame kinematics of [`Frames`], generic over the
+//! scalar.
 //!
 //! Body `i`'s Newton–Euler wrench `f_i = I_i a_i + v_i ×* I_i v_i` is linear
 //! in its 10 parameters `π_i`: `f_i = A_i(v_i, a_i) π_i` (6×10). Joint `j`
@@ -19,7 +19,7 @@
 //! which is O(n²) small 3-vector operations, no 6×10 matrix formed.
 
 use super::frames::{Frames, Motion, Real};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 /// Number of standard inertial parameters of one body.
 pub(crate) const BODY_PARAMETERS: usize = 10;
@@ -80,33 +80,6 @@ pub(crate) fn body_regressor<T: Real>(
             let row = body_row(s, &frames.acceleration[i], velocity);
             for (c, value) in row.into_iter().enumerate() {
                 write(j, BODY_PARAMETERS * i + c, value);
-            }
-        }
-    });
-}
-
-/// The inertia matrix at the loaded positions (after [`Frames::forward`]):
-/// `M = Σ_i J_iᵀ I_i J_i`, `J_i = [s_{i1} … s_{ii}]` the body Jacobian of
-/// body `i` and `I_i` its spatial inertia at its origin built from
-/// `π_i = body_parameters(i)`. Calls `add(j, k, value)` for `j ≤ k` with the
-/// contributions to `M_jk` (and, by symmetry, `M_kj`); the caller sums them.
-pub(crate) fn inertia_matrix<T: Real>(
-    frames: &mut Frames<T>,
-    body_parameters: impl Fn(usize) -> [f64; 10],
-    mut add: impl FnMut(usize, usize, T),
-) {
-    frames.for_each_body(|i, _, carried| {
-        let [m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz] = body_parameters(i).map(T::from);
-        let inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
-        let h = Vector3::new(hx, hy, hz);
-        for (k, sk) in carried.iter().enumerate() {
-            // I_i s_k = (Ī ω + h × v, m v − h × ω).
-            let force = Motion {
-                w: inertia * sk.w + h.cross(&sk.v),
-                v: sk.v * m - h.cross(&sk.w),
-            };
-            for (j, sj) in carried[..=k].iter().enumerate() {
-                add(j, k, sj.w.dot(&force.w) + sj.v.dot(&force.v));
             }
         }
     });

@@ -1,0 +1,142 @@
+//! The joint-space inertia matrix of a serial chain by the composite-rigid-body
+//! algorithm (Featherstone, *Rigid Body Dynamics Algorithms*, 2008, ch. 6),
+//! generic over the scalar, in the base frame.
+//!
+//! Every spatial quantity is expressed in the axes of the base body, at its
+//! origin (`M` does not depend on the frame chosen). There the composite
+//! inertia of bodies `k … n` is a plain sum, `I^c_k = Σ_{i≥k} I_i`, with no
+//! transform between bodies, and the motion subspace `s_k` of every joint is
+//! a fixed 6-vector at a given `θ`. So
+//!
+//! ```text
+//! M_jk = s_jᵀ I^c_k s_k   (j ≤ k),
+//! ```
+//!
+//! one force `F_k = I^c_k s_k` per joint and one dot product per entry: the
+//! backward sweep of Featherstone's CRBA, where carrying `F_k` to the ancestors'
+//! frames is the identity. The O(n) part moves each body's inertia `I_i`
+//! (10 parameters `π_i`, body axes, about the body origin) into the base frame.
+
+use super::frames::{Frames, Motion, Real};
+use nalgebra::{Matrix3, Vector3};
+
+/// A spatial inertia `[[Ī, [h]ₓ]; [[h]ₓᵀ, m 1]]` at a frame's origin: mass
+/// `m`, first moment `h = m c` and the rotational inertia `Ī` about the origin.
+#[derive(Debug, Clone, Copy)]
+struct SpatialInertia<T: Real> {
+    mass: T,
+    first_moment: Vector3<T>,
+    rotational: Matrix3<T>,
+}
+
+impl<T: Real> SpatialInertia<T> {
+    fn zero() -> Self {
+        Self {
+            mass: T::zero(),
+            first_moment: Vector3::zeros(),
+            rotational: Matrix3::zeros(),
+        }
+    }
+
+    /// The inertia of the 10 parameters `π = [m, h, I_xx, I_xy, I_yy, I_xz,
+    /// I_yz, I_zz]` of a body whose frame has rotation `r` and origin `p` in
+    /// this frame: `h' = r h + m p` and, with `h_r = r h`,
+    /// `Ī' = r Ī rᵀ + (2 p·h_r + m p·p) 1 − h_r pᵀ − p h_rᵀ − m p pᵀ`
+    /// (the parallel-axis theorem for a body given by `m`, `h` and `Ī`).
+    fn from_body(parameters: [f64; 10], r: &Matrix3<T>, p: &Vector3<T>) -> Self {
+        let [m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz] = parameters.map(T::from);
+        let body = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+        let h = r * Vector3::new(hx, hy, hz);
+        let mp = p * m;
+        let shift = p.dot(&h) * T::from(2.0) + p.dot(&mp);
+        let cross = h * p.transpose() + p * h.transpose() + mp * p.transpose();
+        Self {
+            mass: m,
+            first_moment: h + mp,
+            rotational: r * body * r.transpose() + Matrix3::from_diagonal_element(shift) - cross,
+        }
+    }
+
+    /// `self += other`.
+    fn add(&mut self, other: &Self) {
+        self.mass += other.mass;
+        self.first_moment += other.first_moment;
+        self.rotational += other.rotational;
+    }
+
+    /// The force `I s = (Ī ω + h × v, m v − h × ω)` of the motion `s = (ω, v)`.
+    fn force(&self, s: &Motion<T>) -> Motion<T> {
+        let h = &self.first_moment;
+        Motion {
+            w: self.rotational * s.w + h.cross(&s.v),
+            v: s.v * self.mass - h.cross(&s.w),
+        }
+    }
+}
+
+/// Scratch memory of the CRBA: the joints' motion subspaces and the bodies'
+/// inertias in the base frame.
+#[derive(Debug, Clone)]
+pub(crate) struct Crba<T: Real> {
+    subspace: Vec<Motion<T>>,
+    inertia: Vec<SpatialInertia<T>>,
+}
+
+impl<T: Real> Crba<T> {
+    /// Buffers for `n` joints.
+    pub fn new(n: usize) -> Self {
+        Self {
+            subspace: vec![Motion::zero(); n],
+            inertia: vec![SpatialInertia::zero(); n],
+        }
+    }
+
+    /// The inertia matrix `M(θ;φ)` at the positions `frames` was posed at
+    /// ([`Frames::pose`]), with body `i`'s parameters `π_i =
+    /// body_parameters(i)`: calls `write(j, k, M_jk)` once for every `j ≤ k`.
+    ///
+    /// Forward pass: the base-frame pose `(R_i, p_i)` of body `i` from the
+    /// joint poses, `s_i = (R_i S_ω, R_i S_v + p_i × R_i S_ω)` and `I_i`;
+    /// backward pass: `I^c_k = I^c_{k+1} + I_k`, `F_k = I^c_k s_k`,
+    /// `M_jk = s_j · F_k`. The `Σ_i J_iᵀ I_i J_i` route this replaces
+    /// needed the O(n²) body Jacobians (the joint subspaces carried to every
+    /// body frame) and O(n³) dot products.
+    ///
+    /// Measured on the shipped Panda (n = 7, `ChainDynamics::inertia` with
+    /// alternating `θ`, so that every call recomputes the joint poses;
+    /// callgrind on examples/inertia_instructions.rs, bench profile):
+    /// 8 034 instructions a call, against 11 904 for `Σ_i J_iᵀ I_i J_i`.
+    pub fn inertia_matrix(
+        &mut self,
+        frames: &Frames<T>,
+        body_parameters: impl Fn(usize) -> [f64; 10],
+        mut write: impl FnMut(usize, usize, T),
+    ) {
+        let mut rotation = Matrix3::identity();
+        let mut origin = Vector3::zeros();
+        for (i, (subspace, inertia)) in self
+            .subspace
+            .iter_mut()
+            .zip(self.inertia.iter_mut())
+            .enumerate()
+        {
+            origin += rotation * frames.translation[i];
+            rotation *= frames.rotation[i];
+            let local = &frames.subspace[i];
+            let w = rotation * local.w;
+            *subspace = Motion {
+                w,
+                v: rotation * local.v + origin.cross(&w),
+            };
+            *inertia = SpatialInertia::from_body(body_parameters(i), &rotation, &origin);
+        }
+        let mut composite = SpatialInertia::zero();
+        for k in (0..self.subspace.len()).rev() {
+            composite.add(&self.inertia[k]);
+            let force = composite.force(&self.subspace[k]);
+            for (j, s) in self.subspace[..=k].iter().enumerate() {
+                write(j, k, s.w.dot(&force.w) + s.v.dot(&force.v));
+            }
+        }
+    }
+}
