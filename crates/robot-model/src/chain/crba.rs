@@ -17,16 +17,19 @@
 //! frames is the identity. The O(n) part moves each body's inertia `I_i`
 //! (10 parameters `π_i`, body axes, about the body origin) into the base frame.
 
+use super::JointKind;
 use super::frames::{Frames, Motion, Real};
 use nalgebra::{Matrix3, Vector3};
 
 /// A spatial inertia `[[Ī, [h]ₓ]; [[h]ₓᵀ, m 1]]` at a frame's origin: mass
-/// `m`, first moment `h = m c` and the rotational inertia `Ī` about the origin.
+/// `m`, first moment `h = m c` and the rotational inertia `Ī` about the
+/// origin, stored as its upper triangle `[Ī_xx, Ī_xy, Ī_yy, Ī_xz, Ī_yz, Ī_zz]`
+/// (the order of the body parameters).
 #[derive(Debug, Clone, Copy)]
 struct SpatialInertia<T: Real> {
     mass: T,
     first_moment: Vector3<T>,
-    rotational: Matrix3<T>,
+    rotational: [T; 6],
 }
 
 impl<T: Real> SpatialInertia<T> {
@@ -34,26 +37,38 @@ impl<T: Real> SpatialInertia<T> {
         Self {
             mass: T::zero(),
             first_moment: Vector3::zeros(),
-            rotational: Matrix3::zeros(),
+            rotational: [T::zero(); 6],
         }
     }
 
     /// The inertia of the 10 parameters `π = [m, h, I_xx, I_xy, I_yy, I_xz,
     /// I_yz, I_zz]` of a body whose frame has rotation `r` and origin `p` in
     /// this frame: `h' = r h + m p` and, with `h_r = r h`,
-    /// `Ī' = r Ī rᵀ + (2 p·h_r + m p·p) 1 − h_r pᵀ − p h_rᵀ − m p pᵀ`
-    /// (the parallel-axis theorem for a body given by `m`, `h` and `Ī`).
+    /// `Ī' = r Ī rᵀ + p·(h_r + h') 1 − h_r pᵀ − p h'ᵀ`
+    /// (the parallel-axis theorem for a body given by `m`, `h` and `Ī`;
+    /// `h_r pᵀ + p h'ᵀ = h_r pᵀ + p h_rᵀ + m p pᵀ` is symmetric).
     fn from_body(parameters: [f64; 10], r: &Matrix3<T>, p: &Vector3<T>) -> Self {
         let [m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz] = parameters.map(T::from);
-        let body = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
         let h = r * Vector3::new(hx, hy, hz);
-        let mp = p * m;
-        let shift = p.dot(&h) * T::from(2.0) + p.dot(&mp);
-        let cross = h * p.transpose() + p * h.transpose() + mp * p.transpose();
+        let first_moment = h + p * m;
+        let shift = p.dot(&(h + first_moment));
+        let ri = r * Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+        let entry = |a: usize, b: usize| {
+            ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)]
+                - h[a] * p[b]
+                - p[a] * first_moment[b]
+        };
         Self {
             mass: m,
-            first_moment: h + mp,
-            rotational: r * body * r.transpose() + Matrix3::from_diagonal_element(shift) - cross,
+            first_moment,
+            rotational: [
+                entry(0, 0) + shift,
+                entry(0, 1),
+                entry(1, 1) + shift,
+                entry(0, 2),
+                entry(1, 2),
+                entry(2, 2) + shift,
+            ],
         }
     }
 
@@ -61,15 +76,23 @@ impl<T: Real> SpatialInertia<T> {
     fn add(&mut self, other: &Self) {
         self.mass += other.mass;
         self.first_moment += other.first_moment;
-        self.rotational += other.rotational;
+        for (a, b) in self.rotational.iter_mut().zip(other.rotational) {
+            *a += b;
+        }
     }
 
     /// The force `I s = (Ī ω + h × v, m v − h × ω)` of the motion `s = (ω, v)`.
     fn force(&self, s: &Motion<T>) -> Motion<T> {
+        let [xx, xy, yy, xz, yz, zz] = self.rotational;
+        let w = &s.w;
         let h = &self.first_moment;
         Motion {
-            w: self.rotational * s.w + h.cross(&s.v),
-            v: s.v * self.mass - h.cross(&s.w),
+            w: Vector3::new(
+                xx * w.x + xy * w.y + xz * w.z,
+                xy * w.x + yy * w.y + yz * w.z,
+                xz * w.x + yz * w.y + zz * w.z,
+            ) + h.cross(&s.v),
+            v: s.v * self.mass - h.cross(w),
         }
     }
 }
@@ -96,7 +119,8 @@ impl<T: Real> Crba<T> {
     /// body_parameters(i)`: calls `write(j, k, M_jk)` once for every `j ≤ k`.
     ///
     /// Forward pass: the base-frame pose `(R_i, p_i)` of body `i` from the
-    /// joint poses, `s_i = (R_i S_ω, R_i S_v + p_i × R_i S_ω)` and `I_i`;
+    /// joint poses, `s_i = (R_i S_ω, p_i × R_i S_ω)` (revolute) or `(0, R_i S_v)`
+    /// (prismatic) and `I_i`;
     /// backward pass: `I^c_k = I^c_{k+1} + I_k`, `F_k = I^c_k s_k`,
     /// `M_jk = s_j · F_k`. The `Σ_i J_iᵀ I_i J_i` route this replaces
     /// needed the O(n²) body Jacobians (the joint subspaces carried to every
@@ -105,7 +129,7 @@ impl<T: Real> Crba<T> {
     /// Measured on the shipped Panda (n = 7, `ChainDynamics::inertia` with
     /// alternating `θ`, so that every call recomputes the joint poses;
     /// callgrind on examples/inertia_instructions.rs, bench profile):
-    /// 8 034 instructions a call, against 11 904 for `Σ_i J_iᵀ I_i J_i`.
+    /// 7 478 instructions a call, against 11 904 for `Σ_i J_iᵀ I_i J_i`.
     pub fn inertia_matrix(
         &mut self,
         frames: &Frames<T>,
@@ -123,10 +147,18 @@ impl<T: Real> Crba<T> {
             origin += rotation * frames.translation[i];
             rotation *= frames.rotation[i];
             let local = &frames.subspace[i];
-            let w = rotation * local.w;
-            *subspace = Motion {
-                w,
-                v: rotation * local.v + origin.cross(&w),
+            *subspace = match frames.kind(i) {
+                JointKind::Revolute => {
+                    let w = rotation * local.w;
+                    Motion {
+                        w,
+                        v: origin.cross(&w),
+                    }
+                }
+                JointKind::Prismatic => Motion {
+                    w: Vector3::zeros(),
+                    v: rotation * local.v,
+                },
             };
             *inertia = SpatialInertia::from_body(body_parameters(i), &rotation, &origin);
         }

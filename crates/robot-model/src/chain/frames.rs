@@ -159,6 +159,11 @@ impl<T: Real> Frames<T> {
         self.geometry.len()
     }
 
+    /// Kind of joint `i`.
+    pub fn kind(&self, i: usize) -> JointKind {
+        self.geometry[i].kind
+    }
+
     /// The forward pass from the loaded `q, dq, ddq`: poses
     /// `ⁱ⁻¹T_i = origin_i · motion_i(q_i)` (kept if `q` is the last one), and
     /// `v_i = X_i v_{i−1} + S_i q̇_i`,
