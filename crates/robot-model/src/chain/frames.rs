@@ -79,6 +79,11 @@ struct JointGeometry<T: Real> {
     origin_translation: Vector3<T>,
     axis: Vector3<T>,
     kind: JointKind,
+    /// `[O k kᵀ, O (1 − k kᵀ), O [k]ₓ]` for the origin rotation `O` and the
+    /// unit axis `k`, so that `O Rot(k, q) = O k kᵀ + cos q O (1 − k kᵀ) +
+    /// sin q O [k]ₓ` (Rodrigues: `Rot(k, q) = k kᵀ + cos q (1 − k kᵀ) +
+    /// sin q [k]ₓ`): 18 products a revolute pose.
+    rodrigues: [Matrix3<T>; 3],
 }
 
 /// Poses, velocities and accelerations of the bodies of a chain (all in body
@@ -118,16 +123,18 @@ impl<T: Real> Frames<T> {
         let geometry = chain
             .joints()
             .iter()
-            .map(|joint| JointGeometry {
-                origin_rotation: joint
-                    .origin
-                    .rotation
-                    .to_rotation_matrix()
-                    .matrix()
-                    .map(real),
-                origin_translation: joint.origin.translation.vector.map(real),
-                axis: joint.axis.into_inner().map(real),
-                kind: joint.kind,
+            .map(|joint| {
+                let origin = joint.origin.rotation.to_rotation_matrix().into_inner();
+                let k = joint.axis.into_inner();
+                let along = origin * k * k.transpose();
+                JointGeometry {
+                    origin_rotation: origin.map(real),
+                    origin_translation: joint.origin.translation.vector.map(real),
+                    axis: k.map(real),
+                    kind: joint.kind,
+                    rodrigues: [along, origin - along, origin * k.cross_matrix()]
+                        .map(|m| m.map(real)),
+                }
             })
             .collect();
         let g = chain
@@ -203,7 +210,11 @@ impl<T: Real> Frames<T> {
             let q = self.q[i];
             let (rotation, translation, subspace) = match g.kind {
                 JointKind::Revolute => (
-                    g.origin_rotation * rotation_about(&g.axis, q),
+                    {
+                        let (s, c) = q.sin_cos();
+                        let [along, across, cross] = &g.rodrigues;
+                        along + across * c + cross * s
+                    },
                     g.origin_translation,
                     Motion {
                         w: g.axis,
@@ -241,12 +252,4 @@ impl<T: Real> Frames<T> {
         }
         self.carried = carried;
     }
-}
-
-/// Rotation by `q` about the unit `axis` (Rodrigues):
-/// `1 + sin q [k]ₓ + (1 − cos q) [k]ₓ²`.
-fn rotation_about<T: Real>(axis: &Vector3<T>, q: T) -> Matrix3<T> {
-    let (s, c) = q.sin_cos();
-    let k = axis.cross_matrix();
-    Matrix3::identity() + k * s + k * k * (T::one() - c)
 }
