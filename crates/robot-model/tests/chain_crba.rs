@@ -266,3 +266,32 @@ fn panda_input_errors() {
         }
     }
 }
+
+/// A `φ` that is a strided view (a matrix row) gives the same `M` and `Ṁ`,
+/// bit for bit, as the same numbers stored contiguously.
+#[test]
+fn strided_parameters() {
+    let model = panda();
+    let (n, p) = (model.dof(), model.num_parameters());
+    let phi = model.parameters();
+    let rows = Mat::<f64>::from_fn(2, p, |r, c| if r == 0 { phi[c] } else { f64::NAN });
+    let strided = rows.row(0).transpose();
+    let th = Col::<f64>::from_fn(n, |i| 0.4 - 0.3 * i as f64);
+    let dth = Col::<f64>::from_fn(n, |i| 0.2 * i as f64 - 0.5);
+    let mut ws = model.workspace();
+    let (mut a, mut b) = (Mat::<f64>::zeros(n, n), Mat::<f64>::zeros(n, n));
+    model
+        .inertia(&mut ws, th.as_ref(), phi.as_ref(), a.as_mut())
+        .unwrap();
+    model
+        .inertia(&mut ws, th.as_ref(), strided, b.as_mut())
+        .unwrap();
+    assert!(a == b, "M: contiguous {a:?} vs strided {b:?}");
+    model
+        .inertia_rate(&mut ws, th.as_ref(), dth.as_ref(), phi.as_ref(), a.as_mut())
+        .unwrap();
+    model
+        .inertia_rate(&mut ws, th.as_ref(), dth.as_ref(), strided, b.as_mut())
+        .unwrap();
+    assert!(a == b, "Ṁ: contiguous {a:?} vs strided {b:?}");
+}

@@ -19,6 +19,7 @@
 
 use super::JointKind;
 use super::frames::{Frames, Motion, Real};
+use super::regressor::BODY_PARAMETERS;
 use nalgebra::{Matrix3, Vector3};
 
 /// A spatial inertia `[[Ī, [h]ₓ]; [[h]ₓᵀ, m 1]]` at a frame's origin: mass
@@ -114,9 +115,11 @@ impl<T: Real> Crba<T> {
         }
     }
 
-    /// The inertia matrix `M(θ;φ)` at the positions `frames` was posed at
-    /// ([`Frames::pose`]), with body `i`'s parameters `π_i =
-    /// body_parameters(i)`: calls `write(j, k, M_jk)` once for every `j ≤ k`.
+    /// Writes `value(M_jk)` of the inertia matrix `M(θ;φ)` at the positions
+    /// `frames` was posed at ([`Frames::pose`]) into `out` (n×n, column
+    /// major, exactly symmetric), with body `i`'s parameters
+    /// `π_i = parameters[10 i .. 10 i + 10]` (`parameters` holds the 10n body
+    /// parameters; `value` picks the part of the scalar wanted).
     ///
     /// Forward pass: the base-frame pose `(R_i, p_i)` of body `i` from the
     /// joint poses, `s_i = (R_i S_ω, p_i × R_i S_ω)` (revolute) or `(0, R_i S_v)`
@@ -133,20 +136,26 @@ impl<T: Real> Crba<T> {
     pub fn inertia_matrix(
         &mut self,
         frames: &Frames<T>,
-        body_parameters: impl Fn(usize) -> [f64; 10],
-        mut write: impl FnMut(usize, usize, T),
+        parameters: &[f64],
+        value: impl Fn(T) -> f64,
+        out: &mut [f64],
     ) {
+        let n = self.subspace.len();
+        debug_assert_eq!((parameters.len(), out.len()), (BODY_PARAMETERS * n, n * n));
         let mut rotation = Matrix3::identity();
         let mut origin = Vector3::zeros();
-        for (i, (subspace, inertia)) in self
-            .subspace
-            .iter_mut()
-            .zip(self.inertia.iter_mut())
-            .enumerate()
+        let body = frames
+            .rotation
+            .iter()
+            .zip(&frames.translation)
+            .zip(&frames.subspace)
+            .zip(parameters.chunks_exact(BODY_PARAMETERS));
+        let buffers = self.subspace.iter_mut().zip(self.inertia.iter_mut());
+        for (i, ((((local_rotation, translation), local), pi), (subspace, inertia))) in
+            body.zip(buffers).enumerate()
         {
-            origin += rotation * frames.translation[i];
-            rotation *= frames.rotation[i];
-            let local = &frames.subspace[i];
+            origin += rotation * translation;
+            rotation *= local_rotation;
             *subspace = match frames.kind(i) {
                 JointKind::Revolute => {
                     let w = rotation * local.w;
@@ -160,14 +169,17 @@ impl<T: Real> Crba<T> {
                     v: rotation * local.v,
                 },
             };
-            *inertia = SpatialInertia::from_body(body_parameters(i), &rotation, &origin);
+            let pi: [f64; BODY_PARAMETERS] = std::array::from_fn(|c| pi[c]);
+            *inertia = SpatialInertia::from_body(pi, &rotation, &origin);
         }
         let mut composite = SpatialInertia::zero();
-        for k in (0..self.subspace.len()).rev() {
+        for k in (0..n).rev() {
             composite.add(&self.inertia[k]);
             let force = composite.force(&self.subspace[k]);
             for (j, s) in self.subspace[..=k].iter().enumerate() {
-                write(j, k, s.w.dot(&force.w) + s.v.dot(&force.v));
+                let entry = value(s.w.dot(&force.w) + s.v.dot(&force.v));
+                out[j + n * k] = entry;
+                out[k + n * j] = entry;
             }
         }
     }

@@ -8,7 +8,7 @@ use super::regressor::{BODY_PARAMETERS, body_regressor};
 use super::rnea::Rnea;
 use crate::dynamics::check_output;
 use crate::{Dynamics, ModelError};
-use faer::{Col, ColMut, ColRef, MatMut};
+use faer::{Col, ColMut, ColRef, MatMut, MatRef};
 use num_dual::Dual64;
 use selfmotion_linalg::check::{check_col, check_shape};
 
@@ -76,6 +76,8 @@ pub struct ChainWorkspace {
     ddq: Vec<f64>,
     phi: Vec<f64>,
     tau: Vec<f64>,
+    /// `M` or `Ṁ`, n×n column major, before it is copied out.
+    matrix: Vec<f64>,
 }
 
 /// Which joint-state terms a recursion sees.
@@ -299,9 +301,19 @@ impl ChainDynamics {
     }
 }
 
-/// `π_i` read from `φ`.
-fn body_parameters(phi: ColRef<'_, f64>) -> impl Fn(usize) -> [f64; 10] + '_ {
-    move |i| std::array::from_fn(|c| phi[BODY_PARAMETERS * i + c])
+/// The `10 n` body parameters `[π_1 … π_n]` at the head of `φ`, as a slice:
+/// `φ`'s own memory when it is contiguous, else copied into `buffer`.
+fn body_parameters<'a>(phi: ColRef<'a, f64>, n: usize, buffer: &'a mut [f64]) -> &'a [f64] {
+    let len = BODY_PARAMETERS * n;
+    match phi.try_as_col_major() {
+        Some(contiguous) => &contiguous.as_slice()[..len],
+        None => {
+            for (k, slot) in buffer[..len].iter_mut().enumerate() {
+                *slot = phi[k];
+            }
+            &buffer[..len]
+        }
+    }
 }
 
 impl Dynamics for ChainDynamics {
@@ -332,6 +344,7 @@ impl Dynamics for ChainDynamics {
             ddq: vec![0.0; n],
             phi: vec![0.0; self.num_parameters()],
             tau: vec![0.0; n],
+            matrix: vec![0.0; n * n],
         }
     }
 
@@ -411,11 +424,10 @@ impl Dynamics for ChainDynamics {
         check_col("phi", phi, self.num_parameters())?;
         check_output("matrix output", &out, self.dof(), n)?;
         load_positions(&mut ws.real, |i| theta[i]);
+        let parameters = body_parameters(phi, n, &mut ws.phi);
         ws.crba
-            .inertia_matrix(&ws.real, body_parameters(phi), |j, k, value| {
-                out[(j, k)] = value;
-                out[(k, j)] = value;
-            });
+            .inertia_matrix(&ws.real, parameters, |x| x, &mut ws.matrix);
+        out.copy_from(MatRef::from_column_major_slice(&ws.matrix, n, n));
         Ok(())
     }
 
@@ -447,11 +459,10 @@ impl Dynamics for ChainDynamics {
         check_col("phi", phi, self.num_parameters())?;
         check_output("matrix output", &out, self.dof(), n)?;
         load_positions(&mut ws.dual, |i| Dual64::new(theta[i], dtheta[i]));
+        let parameters = body_parameters(phi, n, &mut ws.phi);
         ws.crba_dual
-            .inertia_matrix(&ws.dual, body_parameters(phi), |j, k, value| {
-                out[(j, k)] = value.eps;
-                out[(k, j)] = value.eps;
-            });
+            .inertia_matrix(&ws.dual, parameters, |x| x.eps, &mut ws.matrix);
+        out.copy_from(MatRef::from_column_major_slice(&ws.matrix, n, n));
         Ok(())
     }
 }
