@@ -130,9 +130,13 @@ impl<T: Real> Crba<T> {
     /// body frame) and O(n³) dot products.
     ///
     /// Measured on the shipped Panda (n = 7, `ChainDynamics::inertia` with
-    /// alternating `θ`, so that every call recomputes the joint poses;
-    /// callgrind on examples/inertia_instructions.rs, bench profile):
-    /// 7 478 instructions a call, against 11 904 for `Σ_i J_iᵀ I_i J_i`.
+    /// alternating `θ`, so that every call recomputes the joint poses, bench
+    /// profile): callgrind (examples/inertia_instructions.rs) counts 6 729
+    /// instructions a call, of which about 850 are the seven `sin_cos` and
+    /// 225 the finiteness check of `φ`, against 11 904 for the
+    /// `Σ_i J_iᵀ I_i J_i` route; criterion (benches/chain.rs,
+    /// `chain7/inertia`), three alternating runs of each on the shared 2-core
+    /// machine at load 4–5, medians 0.58–0.80 µs against 0.96–1.34 µs.
     pub fn inertia_matrix(
         &mut self,
         frames: &Frames<T>,
