@@ -90,8 +90,8 @@ pub use chain_scenario::{
 pub use closed_loop::{ClosedLoop, LoopError, LoopLayout};
 pub use error::SimError;
 pub use ode::{
-    Control, Dopri5, Dopri5Options, Integrator, MIN_RTOL, OdeSystem, Outcome, Output, Rk4, Stats,
-    StepController,
+    AdaptiveOptions, Control, Dopri5, Dopri5Options, Integrator, MIN_RTOL, OdeSystem, Outcome,
+    Output, Rk4, Stats, StepController,
 };
 pub use planar_scenario::{PlanarLoop, PlanarScenario};
 pub use plant::{MeasurementNoise, ModelPlant, Plant, PlantState};

@@ -21,12 +21,15 @@
 //! failed trial stage is a rejected step, not a panic or a silent NaN).
 
 mod dopri5;
+mod embedded;
+mod options;
 mod rk4;
 mod sampling;
 
 pub(crate) use sampling::grid_intervals;
 
-pub use dopri5::{Dopri5, Dopri5Options, MIN_RTOL, StepController};
+pub use dopri5::Dopri5;
+pub use options::{AdaptiveOptions, Dopri5Options, MIN_RTOL, StepController};
 pub use rk4::Rk4;
 
 use crate::SimError;

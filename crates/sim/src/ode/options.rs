@@ -1,5 +1,6 @@
-//! The settings of [`Dopri5`](super::Dopri5): tolerances, step-size control
-//! and budgets, with their documented ranges.
+//! The settings of the error-controlled integrators [`Dopri5`](super::Dopri5)
+//! and DOP853: tolerances, step-size control and budgets,
+//! with their documented ranges.
 
 use crate::SimError;
 
@@ -12,11 +13,14 @@ pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
 /// How the next step size follows from the error estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepController {
-    /// Integral (classic) control: `h_new = h · safety · err^(−1/5)`.
+    /// Integral (classic) control: `h_new = h · safety · err^(−1/p)`, with
+    /// `p = 5` for [`Dopri5`](super::Dopri5) and `p = 8` for DOP853.
     Integral,
     /// Proportional–integral control (Gustafsson; Hairer & Wanner IV.2):
-    /// `h_new = h · safety · err^(−α) · err_prev^β`, with `α = 1/5 − 3β/4`.
-    /// Smoother step sequences; `beta = 0.04` is DOPRI5's default.
+    /// `h_new = h · safety · err^(−α) · err_prev^β`, with `α = 1/5 − 3β/4`
+    /// for [`Dopri5`](super::Dopri5) and `α = 1/8 − β/5` for
+    /// DOP853 (the exponents of Hairer's codes DOPRI5 and
+    /// DOP853). Smoother step sequences; `beta = 0.04` is DOPRI5's default.
     ProportionalIntegral {
         /// β, in `[0, 0.2)`; 0 gives [`StepController::Integral`]. Usual value 0.04.
         beta: f64,
@@ -25,7 +29,7 @@ pub enum StepController {
 
 impl StepController {
     /// `β` of the controller.
-    pub(super) fn beta(self) -> f64 {
+    pub(crate) fn beta(self) -> f64 {
         match self {
             Self::Integral => 0.0,
             Self::ProportionalIntegral { beta } => beta,
@@ -33,9 +37,14 @@ impl StepController {
     }
 }
 
-/// Settings of [`Dopri5`](super::Dopri5), validated by [`Dopri5::new`](super::Dopri5::new).
+/// Settings of [`Dopri5`](super::Dopri5) and DOP853,
+/// validated by their `new`.
+///
+/// The defaults are those of Hairer's code DOPRI5, for both integrators
+/// (so that the two compare under one setting); Hairer's DOP853 defaults to
+/// `min_factor = 1/3`, `max_factor = 6` and [`StepController::Integral`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Dopri5Options {
+pub struct AdaptiveOptions {
     /// Relative tolerance: 0 (absolute error control only) or in
     /// `[MIN_RTOL, ∞)`, finite. Usual value 1e-6.
     pub rtol: f64,
@@ -70,7 +79,11 @@ pub struct Dopri5Options {
     pub fixed_step: Option<f64>,
 }
 
-impl Default for Dopri5Options {
+/// The settings of [`Dopri5`](super::Dopri5), under the name they had before
+/// DOP853 shared them.
+pub type Dopri5Options = AdaptiveOptions;
+
+impl Default for AdaptiveOptions {
     fn default() -> Self {
         Self {
             rtol: 1e-6,
@@ -88,9 +101,10 @@ impl Default for Dopri5Options {
     }
 }
 
-impl Dopri5Options {
+impl AdaptiveOptions {
     /// Checks every setting against its documented range (what
-    /// [`Dopri5::new`](super::Dopri5::new) does before it allocates).
+    /// [`Dopri5::new`](super::Dopri5::new) and DOP853's
+    /// do before they allocate).
     ///
     /// # Errors
     /// [`SimError::InvalidOption`] naming the first setting out of its range.
