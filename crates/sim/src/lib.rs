@@ -3,8 +3,9 @@
 //!
 //! # Integration
 //! An [`OdeSystem`] is `ẏ = f(t, y)` on one flat `&[f64]` state. An
-//! [`Integrator`] ([`Dopri5`], adaptive Dormand–Prince 5(4) with dense output,
-//! or [`Rk4`], fixed-step classic Runge–Kutta) integrates it from `t0` to `t1`
+//! [`Integrator`] ([`Dopri5`], adaptive Dormand–Prince 5(4) with dense output;
+//! [`Dop853`], adaptive Dormand–Prince 8(5,3) with dense output, for tight
+//! tolerances; or [`Rk4`], fixed-step classic Runge–Kutta) integrates it from `t0` to `t1`
 //! and passes samples `(t, y)` to a callback, on a fixed grid `t0 + kΔ`
 //! ([`Output::Grid`]) or at every step ([`Output::Steps`]). The callback can
 //! stop the run ([`Control::Stop`]). Nothing is allocated after the integrator
@@ -90,8 +91,8 @@ pub use chain_scenario::{
 pub use closed_loop::{ClosedLoop, LoopError, LoopLayout};
 pub use error::SimError;
 pub use ode::{
-    AdaptiveOptions, Control, Dopri5, Dopri5Options, Integrator, MIN_RTOL, OdeSystem, Outcome,
-    Output, Rk4, Stats, StepController,
+    AdaptiveOptions, Control, Dop853, Dopri5, Dopri5Options, Integrator, MIN_RTOL, OdeSystem,
+    Outcome, Output, Rk4, Stats, StepController,
 };
 pub use planar_scenario::{PlanarLoop, PlanarScenario};
 pub use plant::{MeasurementNoise, ModelPlant, Plant, PlantState};

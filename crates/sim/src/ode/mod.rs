@@ -1,8 +1,11 @@
 //! Explicit Runge–Kutta integration of `ẏ = f(t, y)` on a flat `&[f64]` state.
 //!
-//! Two integrators share one interface, [`Integrator`]:
+//! Three integrators share one interface, [`Integrator`]:
 //! - [`Dopri5`], Dormand–Prince 5(4) with an error-controlled step and the
 //!   4th-order continuous extension (dense output), for accuracy;
+//! - [`Dop853`], Hairer's Dormand–Prince 8(5,3) with the same step control and
+//!   options ([`AdaptiveOptions`]) and a 7th-order continuous extension, for
+//!   tight tolerances;
 //! - [`Rk4`], the classic fixed-step 4th-order Runge–Kutta method, for
 //!   reproducible sampled-data runs and cheap experiments.
 //!
@@ -20,6 +23,7 @@
 //! `J`, a non-invertible `M̂`: [`OdeSystem::rhs`] returns a `Result` and a
 //! failed trial stage is a rejected step, not a panic or a silent NaN).
 
+mod dop853;
 mod dopri5;
 mod embedded;
 mod options;
@@ -28,6 +32,7 @@ mod sampling;
 
 pub(crate) use sampling::grid_intervals;
 
+pub use dop853::Dop853;
 pub use dopri5::Dopri5;
 pub use options::{AdaptiveOptions, Dopri5Options, MIN_RTOL, StepController};
 pub use rk4::Rk4;
@@ -69,7 +74,7 @@ pub enum Output {
     ///
     /// The sample times are computed as `t0 + k·dt`, never accumulated; a last
     /// grid time within a relative 1e-12 of `t1` is taken as `t1` itself.
-    /// [`Dopri5`] fills samples that fall inside a step from its dense output,
+    /// [`Dopri5`] and [`Dop853`] fill samples that fall inside a step from their dense output,
     /// without shortening the step; [`Rk4`] needs `dt` to be an integer multiple
     /// of its step and lands its steps on the grid.
     Grid {

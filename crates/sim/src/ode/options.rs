@@ -1,5 +1,5 @@
 //! The settings of the error-controlled integrators [`Dopri5`](super::Dopri5)
-//! and DOP853: tolerances, step-size control and budgets,
+//! and [`Dop853`](super::Dop853): tolerances, step-size control and budgets,
 //! with their documented ranges.
 
 use crate::SimError;
@@ -14,12 +14,12 @@ pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StepController {
     /// Integral (classic) control: `h_new = h · safety · err^(−1/p)`, with
-    /// `p = 5` for [`Dopri5`](super::Dopri5) and `p = 8` for DOP853.
+    /// `p = 5` for [`Dopri5`](super::Dopri5) and `p = 8` for [`Dop853`](super::Dop853).
     Integral,
     /// Proportional–integral control (Gustafsson; Hairer & Wanner IV.2):
     /// `h_new = h · safety · err^(−α) · err_prev^β`, with `α = 1/5 − 3β/4`
     /// for [`Dopri5`](super::Dopri5) and `α = 1/8 − β/5` for
-    /// DOP853 (the exponents of Hairer's codes DOPRI5 and
+    /// [`Dop853`](super::Dop853) (the exponents of Hairer's codes DOPRI5 and
     /// DOP853). Smoother step sequences; `beta = 0.04` is DOPRI5's default.
     ProportionalIntegral {
         /// β, in `[0, 0.2)`; 0 gives [`StepController::Integral`]. Usual value 0.04.
@@ -37,7 +37,7 @@ impl StepController {
     }
 }
 
-/// Settings of [`Dopri5`](super::Dopri5) and DOP853,
+/// Settings of [`Dopri5`](super::Dopri5) and [`Dop853`](super::Dop853),
 /// validated by their `new`.
 ///
 /// The defaults are those of Hairer's code DOPRI5, for both integrators
@@ -80,7 +80,7 @@ pub struct AdaptiveOptions {
 }
 
 /// The settings of [`Dopri5`](super::Dopri5), under the name they had before
-/// DOP853 shared them.
+/// [`Dop853`](super::Dop853) shared them.
 pub type Dopri5Options = AdaptiveOptions;
 
 impl Default for AdaptiveOptions {
@@ -103,7 +103,7 @@ impl Default for AdaptiveOptions {
 
 impl AdaptiveOptions {
     /// Checks every setting against its documented range (what
-    /// [`Dopri5::new`](super::Dopri5::new) and DOP853's
+    /// [`Dopri5::new`](super::Dopri5::new) and [`Dop853::new`](super::Dop853::new)
     /// do before they allocate).
     ///
     /// # Errors
