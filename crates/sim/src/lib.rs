@@ -18,7 +18,8 @@
 //!
 //! # Closed loops, scenarios and recordings
 //! A [`ClosedLoop`] is the plant and the controller on one flat state, an
-//! [`OdeSystem`]; [`simulate`] integrates it into a [`Recording`] (a
+//! [`OdeSystem`]; [`simulate`] (DOPRI5) or [`simulate_with`] (any integrator)
+//! integrates it into a [`Recording`] (a
 //! [`Table`] of named columns, [`column_names`], at most
 //! [`MAX_RECORDED_VALUES`] values, checked before anything is allocated).
 //! Ready-made loops: the paper's section 7 ([`paper::paper_loop`]), any
@@ -97,7 +98,7 @@ pub use ode::{
 pub use planar_scenario::{PlanarLoop, PlanarScenario};
 pub use plant::{MeasurementNoise, ModelPlant, Plant, PlantState};
 pub use record::{MAX_RECORDED_VALUES, Table, column_names, recording_samples};
-pub use run::{Recording, simulate};
+pub use run::{Recording, simulate, simulate_with};
 pub use sampled::{
     MAX_PERIODS, SampledFailure, SampledParts, SampledRecording, sampled_column_names,
     simulate_sampled,

@@ -33,7 +33,8 @@ impl Recording {
 ///
 /// A run that leaves the admissible region (singular `J`, non-invertible
 /// `M̂`, non-finite state) stops with the error and the time in
-/// [`Recording::failure`]; the samples before it are kept.
+/// [`Recording::failure`]; the samples before it are kept. Another
+/// integrator (for example [`Dop853`](crate::Dop853)): [`simulate_with`].
 ///
 /// # Errors
 /// Only for bad arguments that prevent any integration (options, time span,
@@ -55,11 +56,76 @@ where
     S: SubTask,
     R: Trajectory,
 {
+    let count = recorded_samples(closed_loop, t0, t1, sample_dt)?;
+    let mut solver = Dopri5::new(closed_loop.dim(), options).map_err(SimError::widen)?;
+    record(closed_loop, &mut solver, count, y0, t0, t1, sample_dt)
+}
+
+/// [`simulate`] with the integrator `solver` (built for `closed_loop.dim()`
+/// states, with its own options): [`Dopri5`], [`Dop853`](crate::Dop853),
+/// [`Rk4`](crate::Rk4) or any other [`Integrator`].
+///
+/// # Errors
+/// As [`simulate`]; a `solver` of another dimension is a
+/// [`SimError::Dimension`].
+pub fn simulate_with<I, P, D, T, S, R>(
+    closed_loop: &mut ClosedLoop<P, D, T, S, R>,
+    solver: &mut I,
+    y0: &[f64],
+    t0: f64,
+    t1: f64,
+    sample_dt: f64,
+) -> Result<Recording, SimError<LoopError>>
+where
+    I: Integrator,
+    P: Dynamics,
+    D: Dynamics,
+    T: TaskMap,
+    S: SubTask,
+    R: Trajectory,
+{
+    let count = recorded_samples(closed_loop, t0, t1, sample_dt)?;
+    record(closed_loop, solver, count, y0, t0, t1, sample_dt)
+}
+
+/// The number of samples of a recording on `[t0, t1]` every `sample_dt`,
+/// refused past [`crate::MAX_RECORDED_VALUES`].
+fn recorded_samples<P, D, T, S, R>(
+    closed_loop: &ClosedLoop<P, D, T, S, R>,
+    t0: f64,
+    t1: f64,
+    sample_dt: f64,
+) -> Result<usize, SimError<LoopError>>
+where
+    P: Dynamics,
+    D: Dynamics,
+    T: TaskMap,
+    S: SubTask,
+    R: Trajectory,
+{
     let c = closed_loop.controller();
     let columns = column_names(c.dof(), c.task_dim(), c.num_parameters()).len();
-    let count = recording_samples(t0, t1, sample_dt, closed_loop.dim() + columns)
-        .map_err(SimError::widen)?;
-    let mut solver = Dopri5::new(closed_loop.dim(), options).map_err(SimError::widen)?;
+    recording_samples(t0, t1, sample_dt, closed_loop.dim() + columns).map_err(SimError::widen)
+}
+
+/// Integrates with `solver`, keeping `count` samples, and tabulates them.
+fn record<I, P, D, T, S, R>(
+    closed_loop: &mut ClosedLoop<P, D, T, S, R>,
+    solver: &mut I,
+    count: usize,
+    y0: &[f64],
+    t0: f64,
+    t1: f64,
+    sample_dt: f64,
+) -> Result<Recording, SimError<LoopError>>
+where
+    I: Integrator,
+    P: Dynamics,
+    D: Dynamics,
+    T: TaskMap,
+    S: SubTask,
+    R: Trajectory,
+{
     let mut samples: Vec<(f64, Vec<f64>)> = Vec::with_capacity(count);
     let result = solver.integrate(
         closed_loop,
