@@ -308,3 +308,53 @@ fn integration_allocates_nothing() {
     assert_eq!(info.count_total, 0);
     assert_eq!(count, 401 + 1 + solver.stats().accepted_steps);
 }
+
+#[test]
+fn stage_outside_the_domain_rejects_the_step_instead_of_ending_the_run() {
+    let options = AdaptiveOptions {
+        rtol: 1e-8,
+        atol: 1e-12,
+        initial_step: Some(1.0),
+        ..Default::default()
+    };
+    let mut solver = Dop853::new(1, options).unwrap();
+    let outcome = solver
+        .integrate(
+            &mut PositiveDecay,
+            0.0,
+            &[1.0],
+            0.5,
+            Output::Steps,
+            |_, _| Ok(Control::Continue),
+        )
+        .expect("the solution never leaves the domain");
+    assert!(outcome.stats.rejected_steps >= 1);
+    assert!((solver.state()[0] - (-25.0_f64).exp()).abs() < 1e-12);
+}
+
+#[test]
+fn a_stop_at_a_dense_sample_leaves_that_sample_as_the_state() {
+    let mut solver = Dop853::new(2, tolerance(1e-10)).unwrap();
+    let mut last = (0.0, vec![]);
+    let outcome = solver
+        .integrate(
+            &mut Oscillator(1.0),
+            0.0,
+            &[1.0, 0.0],
+            20.0,
+            Output::Grid { dt: 0.01 },
+            |t, y| {
+                last = (t, y.to_vec());
+                Ok(if t >= 3.0 {
+                    Control::Stop
+                } else {
+                    Control::Continue
+                })
+            },
+        )
+        .unwrap();
+    assert!(outcome.stopped);
+    assert_eq!(outcome.t, last.0);
+    assert_eq!(solver.state(), &last.1[..]);
+    assert!(max_error(&vec![last], oscillator) < 1e-9);
+}

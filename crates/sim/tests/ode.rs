@@ -693,25 +693,6 @@ proptest! {
     }
 }
 
-/// Decay `y' = −50 y` whose right-hand side refuses negative states, as a
-/// closed loop refuses an indefinite information matrix: the solution stays
-/// positive, but an explicit stage from a too-long step does not.
-struct PositiveDecay;
-
-impl OdeSystem for PositiveDecay {
-    type Error = f64;
-    fn dim(&self) -> usize {
-        1
-    }
-    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), f64> {
-        if y[0] < 0.0 {
-            return Err(y[0]);
-        }
-        dy[0] = -50.0 * y[0];
-        Ok(())
-    }
-}
-
 #[test]
 fn stage_outside_the_domain_rejects_the_step_instead_of_ending_the_run() {
     let options = Dopri5Options {
