@@ -188,12 +188,17 @@ fn eval_rhs<S: OdeSystem + ?Sized>(
 }
 
 /// Writes `out = y + h Σⱼ cⱼ kⱼ`, the Runge–Kutta stage and update formula.
+///
+/// The sum runs over the terms in their order for each component, as a loop
+/// per term over the components (which vectorizes).
 fn combine(out: &mut [f64], y: &[f64], h: f64, terms: &[(f64, &[f64])]) {
-    for (i, (o, yi)) in out.iter_mut().zip(y).enumerate() {
-        let mut sum = 0.0;
-        for (c, k) in terms {
-            sum += c * k[i];
+    out.fill(0.0);
+    for (c, k) in terms {
+        for (o, ki) in out.iter_mut().zip(k.iter()) {
+            *o += c * ki;
         }
-        *o = yi + h * sum;
+    }
+    for (o, yi) in out.iter_mut().zip(y) {
+        *o = yi + h * *o;
     }
 }
