@@ -15,7 +15,7 @@ use super::{
     AdaptiveOptions, Control, Integrator, OdeSystem, Outcome, Output, Stats, combine, eval_rhs,
 };
 use crate::SimError;
-use tableau::{A, B, B3, C, D, E5, EXTENDED, STAGES};
+use tableau::{A, C, D, E3, E5, EXTENDED, STAGES};
 
 /// Dormand–Prince 8(5,3) integrator (Hairer's DOP853) with its buffers for one
 /// state dimension.
@@ -67,6 +67,8 @@ struct Stages {
     k: [Vec<f64>; EXTENDED],
     /// Dense-output coefficients `r₁ … r₇` of the last prepared step.
     dense: [Vec<f64>; 7],
+    /// The local error estimates `e₅`, `e₃` of the last trial step.
+    error: [Vec<f64>; 2],
 }
 
 impl Stages {
@@ -108,6 +110,7 @@ impl Scheme for Stages {
             stage: buf(),
             k: std::array::from_fn(|_| buf()),
             dense: std::array::from_fn(|_| buf()),
+            error: std::array::from_fn(|_| buf()),
         }
     }
 
@@ -135,18 +138,12 @@ impl Scheme for Stages {
             self.stage(system, stats, s, t, h, y, None)?;
         }
         self.stage(system, stats, STAGES, t, h, y, Some(y_new))?;
-        let k = &self.k[..STAGES];
-        let e5 = |i: usize| h * E5.iter().zip(k).map(|(e, kj)| e * kj[i]).sum::<f64>();
-        let e3 = |i: usize| {
-            h * B
-                .iter()
-                .zip(&B3)
-                .zip(k)
-                .map(|((b, b3), kj)| (b - b3) * kj[i])
-                .sum::<f64>()
-        };
-        let err5 = tolerance.rms(e5, y, y_new);
-        let err3 = tolerance.rms(e3, y, y_new);
+        let [e5, e3] = &mut self.error;
+        weighted_sum(e5, h, &E5, &self.k);
+        weighted_sum(e3, h, &E3, &self.k);
+        let (e5, e3) = (&self.error[0], &self.error[1]);
+        let err5 = tolerance.rms(|i| e5[i], y, y_new);
+        let err3 = tolerance.rms(|i| e3[i], y, y_new);
         if !(err5.is_finite() && err3.is_finite()) {
             return Ok(err5 + err3);
         }
@@ -185,9 +182,7 @@ impl Scheme for Stages {
             r3[i] = dy - h * k[STAGES][i] - bspl;
         }
         for (r, d) in rest.iter_mut().zip(&D) {
-            for i in 0..y.len() {
-                r[i] = h * d.iter().zip(k).map(|(dj, kj)| dj * kj[i]).sum::<f64>();
-            }
+            weighted_sum(r, h, d, k);
         }
         Ok(())
     }
@@ -199,6 +194,22 @@ impl Scheme for Stages {
             let inner = r4[i] + theta * (r5[i] + t1 * (r6[i] + theta * r7[i]));
             out[i] = y[i] + theta * (r1[i] + t1 * (r2[i] + theta * (r3[i] + t1 * inner)));
         }
+    }
+}
+
+/// Writes `out = h Σⱼ wⱼ kⱼ` over the nonzero weights (a loop per stage over
+/// the components, which vectorizes).
+fn weighted_sum(out: &mut [f64], h: f64, weights: &[f64], k: &[Vec<f64>]) {
+    out.fill(0.0);
+    for (w, kj) in weights.iter().zip(k) {
+        if *w != 0.0 {
+            for (o, x) in out.iter_mut().zip(kj) {
+                *o += w * x;
+            }
+        }
+    }
+    for o in out.iter_mut() {
+        *o *= h;
     }
 }
 

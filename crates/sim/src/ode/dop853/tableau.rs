@@ -154,6 +154,17 @@ pub(super) const B3: [f64; STAGES] = sparse::<1, STAGES>(&[
     (1, 12, 0.220588235294117647058823529412e-1),
 ])[0];
 
+/// Error weights `bⱼ − b̂ⱼ` of the 3rd-order estimate.
+pub(super) const E3: [f64; STAGES] = {
+    let mut e = [0.0; STAGES];
+    let mut j = 0;
+    while j < STAGES {
+        e[j] = B[j] - B3[j];
+        j += 1;
+    }
+    e
+};
+
 /// Error weights `eⱼ` of the 5th-order estimate (Hairer's `er1 … er12`): `h Σⱼ eⱼ kⱼ`
 /// is the 8th-order solution minus an embedded 5th-order one.
 pub(super) const E5: [f64; STAGES] = sparse::<1, STAGES>(&[
