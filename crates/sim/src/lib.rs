@@ -3,8 +3,9 @@
 //!
 //! # Integration
 //! An [`OdeSystem`] is `ẏ = f(t, y)` on one flat `&[f64]` state. An
-//! [`Integrator`] ([`Dopri5`], adaptive Dormand–Prince 5(4) with dense output,
-//! or [`Rk4`], fixed-step classic Runge–Kutta) integrates it from `t0` to `t1`
+//! [`Integrator`] ([`Dopri5`], adaptive Dormand–Prince 5(4) with dense output;
+//! [`Dop853`], adaptive Dormand–Prince 8(5,3) with dense output, for tight
+//! tolerances; or [`Rk4`], fixed-step classic Runge–Kutta) integrates it from `t0` to `t1`
 //! and passes samples `(t, y)` to a callback, on a fixed grid `t0 + kΔ`
 //! ([`Output::Grid`]) or at every step ([`Output::Steps`]). The callback can
 //! stop the run ([`Control::Stop`]). Nothing is allocated after the integrator
@@ -17,7 +18,8 @@
 //!
 //! # Closed loops, scenarios and recordings
 //! A [`ClosedLoop`] is the plant and the controller on one flat state, an
-//! [`OdeSystem`]; [`simulate`] integrates it into a [`Recording`] (a
+//! [`OdeSystem`]; [`simulate`] (DOPRI5) or [`simulate_with`] (any integrator)
+//! integrates it into a [`Recording`] (a
 //! [`Table`] of named columns, [`column_names`], at most
 //! [`MAX_RECORDED_VALUES`] values, checked before anything is allocated).
 //! Ready-made loops: the paper's section 7 ([`paper::paper_loop`]), any
@@ -90,13 +92,13 @@ pub use chain_scenario::{
 pub use closed_loop::{ClosedLoop, LoopError, LoopLayout};
 pub use error::SimError;
 pub use ode::{
-    Control, Dopri5, Dopri5Options, Integrator, MIN_RTOL, OdeSystem, Outcome, Output, Rk4, Stats,
-    StepController,
+    AdaptiveOptions, Control, Dop853, Dopri5, Dopri5Options, Integrator, MIN_RTOL, OdeSystem,
+    Outcome, Output, Rk4, Stats, StepController,
 };
 pub use planar_scenario::{PlanarLoop, PlanarScenario};
 pub use plant::{MeasurementNoise, ModelPlant, Plant, PlantState};
 pub use record::{MAX_RECORDED_VALUES, Table, column_names, recording_samples};
-pub use run::{Recording, simulate};
+pub use run::{Recording, simulate, simulate_with};
 pub use sampled::{
     MAX_PERIODS, SampledFailure, SampledParts, SampledRecording, sampled_column_names,
     simulate_sampled,

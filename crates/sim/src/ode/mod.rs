@@ -1,8 +1,11 @@
 //! Explicit Runge–Kutta integration of `ẏ = f(t, y)` on a flat `&[f64]` state.
 //!
-//! Two integrators share one interface, [`Integrator`]:
+//! Three integrators share one interface, [`Integrator`]:
 //! - [`Dopri5`], Dormand–Prince 5(4) with an error-controlled step and the
 //!   4th-order continuous extension (dense output), for accuracy;
+//! - [`Dop853`], Hairer's Dormand–Prince 8(5,3) with the same step control and
+//!   options ([`AdaptiveOptions`]) and a 7th-order continuous extension, for
+//!   tight tolerances;
 //! - [`Rk4`], the classic fixed-step 4th-order Runge–Kutta method, for
 //!   reproducible sampled-data runs and cheap experiments.
 //!
@@ -20,13 +23,18 @@
 //! `J`, a non-invertible `M̂`: [`OdeSystem::rhs`] returns a `Result` and a
 //! failed trial stage is a rejected step, not a panic or a silent NaN).
 
+mod dop853;
 mod dopri5;
+mod embedded;
+mod options;
 mod rk4;
 mod sampling;
 
 pub(crate) use sampling::grid_intervals;
 
-pub use dopri5::{Dopri5, Dopri5Options, MIN_RTOL, StepController};
+pub use dop853::Dop853;
+pub use dopri5::Dopri5;
+pub use options::{AdaptiveOptions, Dopri5Options, MIN_RTOL, StepController};
 pub use rk4::Rk4;
 
 use crate::SimError;
@@ -66,7 +74,7 @@ pub enum Output {
     ///
     /// The sample times are computed as `t0 + k·dt`, never accumulated; a last
     /// grid time within a relative 1e-12 of `t1` is taken as `t1` itself.
-    /// [`Dopri5`] fills samples that fall inside a step from its dense output,
+    /// [`Dopri5`] and [`Dop853`] fill samples that fall inside a step from their dense output,
     /// without shortening the step; [`Rk4`] needs `dt` to be an integer multiple
     /// of its step and lands its steps on the grid.
     Grid {
@@ -180,12 +188,17 @@ fn eval_rhs<S: OdeSystem + ?Sized>(
 }
 
 /// Writes `out = y + h Σⱼ cⱼ kⱼ`, the Runge–Kutta stage and update formula.
+///
+/// The sum runs over the terms in their order for each component, as a loop
+/// per term over the components (which vectorizes).
 fn combine(out: &mut [f64], y: &[f64], h: f64, terms: &[(f64, &[f64])]) {
-    for (i, (o, yi)) in out.iter_mut().zip(y).enumerate() {
-        let mut sum = 0.0;
-        for (c, k) in terms {
-            sum += c * k[i];
+    out.fill(0.0);
+    for (c, k) in terms {
+        for (o, ki) in out.iter_mut().zip(k.iter()) {
+            *o += c * ki;
         }
-        *o = yi + h * sum;
+    }
+    for (o, yi) in out.iter_mut().zip(y) {
+        *o = yi + h * *o;
     }
 }
