@@ -264,3 +264,42 @@ fn bad_noise_is_an_error() {
         ));
     }
 }
+
+#[test]
+fn bad_speed_limits_are_errors() {
+    for limit in [0.0, -1.0, f64::NAN, f64::NEG_INFINITY] {
+        let plant = paper_parts().plant.with_speed_limit(limit);
+        assert!(
+            matches!(
+                &plant,
+                Err(LoopError::InvalidSetting {
+                    what: "speed limit",
+                    ..
+                })
+            ),
+            "plant, limit {limit}"
+        );
+        let (closed_loop, _) = paper_loop(&options()).unwrap();
+        let message = closed_loop
+            .with_speed_limit(limit)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(message.contains("speed limit"), "{message}");
+    }
+    // Infinity is the documented "no limit"; a finite positive limit is kept.
+    let (closed_loop, _) = paper_loop(&options()).unwrap();
+    assert_eq!(
+        closed_loop
+            .with_speed_limit(f64::INFINITY)
+            .unwrap()
+            .speed_limit(),
+        f64::INFINITY
+    );
+    let (closed_loop, _) = paper_loop(&options()).unwrap();
+    assert_eq!(
+        closed_loop.with_speed_limit(20.0).unwrap().speed_limit(),
+        20.0
+    );
+    assert!(paper_parts().plant.with_speed_limit(20.0).is_ok());
+}

@@ -189,14 +189,16 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
     }
 
     /// Stops the run with [`LoopError::SpeedLimit`] as soon as a joint rate
-    /// exceeds `limit` (rad/s, > 0) at any evaluation: a real arm's speed
-    /// limit, and a cheap way to end a run whose solution escapes (the
-    /// integrator would otherwise shrink its step without end). Default, and for a `limit` that is not
-    /// a number > 0: no limit.
-    #[must_use]
-    pub fn with_speed_limit(mut self, limit: f64) -> Self {
-        self.speed_limit = if limit > 0.0 { limit } else { f64::INFINITY };
-        self
+    /// exceeds `limit` (rad/s) at any evaluation: a real arm's speed limit,
+    /// and a cheap way to end a run whose solution escapes (the integrator
+    /// would otherwise shrink its step without end). Default, and for
+    /// `limit = ∞`: no limit.
+    ///
+    /// # Errors
+    /// [`LoopError::InvalidSetting`] if `limit` is not a number > 0.
+    pub fn with_speed_limit(mut self, limit: f64) -> Result<Self, LoopError> {
+        self.speed_limit = checked_speed_limit(limit)?;
+        Ok(self)
     }
 
     /// The same loop with drives that saturate at `±limits` (N·m, n values):
@@ -321,5 +323,20 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> OdeSystem
         dint[0] = (0..l.n).map(|i| z[i] * z[i]).sum();
         dint[1] = self.controller.diagnostics().projection_weight;
         Ok(())
+    }
+}
+
+/// `limit` if it is a number > 0 (∞ included: no limit), the one check of
+/// [`ClosedLoop::with_speed_limit`] and [`crate::ModelPlant::with_speed_limit`].
+pub(crate) fn checked_speed_limit(limit: f64) -> Result<f64, LoopError> {
+    if limit > 0.0 {
+        Ok(limit)
+    } else {
+        Err(LoopError::InvalidSetting {
+            what: "speed limit",
+            index: 0,
+            value: limit,
+            rule: "a number > 0 (rad/s; infinity for no limit)",
+        })
     }
 }

@@ -261,12 +261,14 @@ impl<P: Dynamics> ModelPlant<P> {
 
     /// Stops [`Plant::apply`] with [`LoopError::SpeedLimit`] as soon as a
     /// joint rate exceeds `limit` (rad/s) inside a period (see
-    /// [`crate::ClosedLoop::with_speed_limit`]). Default, and for a `limit`
-    /// that is not a number > 0: no limit.
-    #[must_use]
-    pub fn with_speed_limit(mut self, limit: f64) -> Self {
-        self.ode.speed_limit = if limit > 0.0 { limit } else { f64::INFINITY };
-        self
+    /// [`crate::ClosedLoop::with_speed_limit`]). Default, and for
+    /// `limit = ∞`: no limit.
+    ///
+    /// # Errors
+    /// [`LoopError::InvalidSetting`] if `limit` is not a number > 0.
+    pub fn with_speed_limit(mut self, limit: f64) -> Result<Self, LoopError> {
+        self.ode.speed_limit = crate::closed_loop::checked_speed_limit(limit)?;
+        Ok(self)
     }
 
     /// The drive torque limits (N·m), if any.

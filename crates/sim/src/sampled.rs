@@ -350,7 +350,8 @@ impl<P: Dynamics, D: Dynamics, T: TaskMap, S: SubTask, R: Trajectory> ClosedLoop
         let (dynamics, controller, trajectory, truth) = self.into_parts();
         let plant =
             ModelPlant::from_dynamics(dynamics, t0, &y0[l.theta()], &y0[l.dtheta()], options)?
-                .with_speed_limit(speed_limit);
+                .with_speed_limit(speed_limit)
+                .map_err(|source| SimError::System { t: t0, source })?;
         let controller =
             SampledController::from_state(controller, &y0[l.controller()]).map_err(|e| {
                 SimError::System {

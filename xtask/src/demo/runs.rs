@@ -135,7 +135,9 @@ pub fn run(k_s: f64, t1: f64, max_steps: usize) -> Result<DemoRun, String> {
         .map_err(|e| format!("{name}: {e}"))?;
     let setup = scenario.setup().map_err(|e| format!("{name}: {e}"))?;
     let (closed_loop, y0) = scenario.build().map_err(|e| format!("{name}: {e}"))?;
-    let mut closed_loop = closed_loop.with_speed_limit(SPEED_LIMIT);
+    let mut closed_loop = closed_loop
+        .with_speed_limit(SPEED_LIMIT)
+        .map_err(|e| format!("{name}: {e}"))?;
     let model = &setup.dynamics;
     let certificate = model
         .inertia_certificate(scenario.length_scale)
