@@ -61,14 +61,24 @@
 //! **Departure from the paper**, which is continuous-time: the estimate's
 //! weight `M̂⁻¹` and `W` are held over the period (evaluated at `φ̂_k`, `θ_k`).
 //!
-//! **Known limit (not yet diagnosed).** The torque's `u2` (35) uses the
-//! continuous-time rate `φ̂̇` of [`crate::Controller::step`], while `φ̂`
-//! moves by the implicit step `δ/h`; they agree to `O(h)`. On the Panda
-//! (the demo's scenario, `Γ(t0) = 0.02·I`) the sampled loop diverges at
-//! t ≈ 0.33–0.39 s at periods of 0.25, 0.5, 1 and 2 ms, while at 0.1 ms it
-//! follows the continuous loop (measured to 2 s). Making `u2` use the
-//! implicit step's rate `(R + hWᵀW)⁻¹Wᵀz` did not move the divergence
-//! (tried, not kept), so the estimate's stiffness is not its cause.
+//! **Known limit: `u2` at coarse periods.** The torque's `u2` (35) contains
+//! the continuous-time rate `φ̂̇ = Γ Wᵀz` of [`crate::Controller::step`]
+//! twice, in `Y_f φ̂̇` and in `M(θ; φ̂̇) z`. Since `z` contains `−α θ̇`, these
+//! feed the measured joint rates back to the torque at a gain of the order
+//! of `‖Γ‖ ‖W‖²`, the estimator's stiffness, and the zero-order hold makes
+//! that feedback explicit over the period. On the Panda (the demo's
+//! scenario, `Γ(t0) = 0.02·I`, where `R` stops growing on the admissible
+//! set's boundary from t ≈ 0.13 s) the sampled loop diverges at
+//! t ≈ 0.33–0.39 s at periods of 0.25–2 ms, the joint rates growing about
+//! twofold per millisecond while `M̂ ≈ M` (the eigenvalues of `M⁻¹M̂` stay in
+//! 0.77–1.06) and `φ̂` barely moves; at 0.1 ms it follows the continuous
+//! loop. Measured on 2026-12-17: with both `φ̂̇` terms left out of `u2`
+//! (an experiment, not kept) the 1 ms loop runs its 2 s without diverging,
+//! but tracks worse (‖e‖ 0.11 m at 2 s: `u2` is what compensates the
+//! estimate's motion); with only `Y_f φ̂̇` left out it diverges at 0.55 s;
+//! with `u2` from the implicit step's rate `(R + hWᵀW)⁻¹Wᵀz` at 0.39 s. A
+//! discrete-time `u2` consistent with the update is the open design
+//! question.
 
 use crate::SampledError;
 use faer::dyn_stack::{MemBuffer, MemStack};
