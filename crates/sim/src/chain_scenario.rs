@@ -33,7 +33,7 @@ use crate::{InitialEstimate, ScenarioError, SineTerm, SumOfSines};
 use selfmotion_control::{Gains, JointLimits};
 use selfmotion_estimation::Update;
 use selfmotion_kinematics::{ChainTaskMap, KinematicsError};
-use selfmotion_model::chain::SerialChain;
+use selfmotion_model::chain::{SerialChain, UrdfOptions, UrdfWarning};
 use selfmotion_model::{ChainDynamics, Dynamics, Friction, ModelError};
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::path::PathBuf;
@@ -215,6 +215,9 @@ pub struct ChainScenario {
     pub robot: RobotSource,
     /// The tool frame's name in the URDF (the task is its origin, m = 3).
     pub tool: String,
+    /// How the URDF is read: joints locked at a position (a gripper's
+    /// fingers, a second arm; [`UrdfOptions::lock`]). Default: none.
+    pub urdf: UrdfOptions,
     /// θ(t0) in the URDF's coordinates (rad, n values), strictly inside the limits.
     pub theta0: Vec<f64>,
     /// θ̇(t0) (rad/s, n values); nonzero makes `p(t0) ≠ 0` in general.
@@ -249,6 +252,10 @@ pub struct ChainSetup {
     pub limits: JointLimits,
     /// θ(t0) (rad).
     pub theta0: Vec<f64>,
+    /// What the URDF reader accepted but a user should know (a root link's
+    /// inertia ignored, a massless link with an inertia, …); the library
+    /// does not print them, the `selfmotion` binary and the reports do.
+    pub warnings: Vec<UrdfWarning>,
 }
 
 impl ChainScenario {
@@ -270,6 +277,7 @@ impl ChainScenario {
         Ok(Self {
             robot,
             tool: "panda_tool".into(),
+            urdf: UrdfOptions::default(),
             theta0: vec![0.3, -0.5, -0.4, -2.2, 0.4, 1.3, 2.3],
             dtheta0: [1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0]
                 .map(|s| 0.05 * s)
@@ -298,10 +306,13 @@ impl ChainScenario {
     /// A bad URDF or tool name, a joint without limits, θ(t0) of the wrong
     /// length or not strictly inside the limits.
     pub fn setup(&self) -> Result<ChainSetup, ChainScenarioError> {
-        let chain = match &self.robot {
-            RobotSource::File(path) => SerialChain::from_urdf_file(path, &self.tool)?,
-            RobotSource::Text(xml) => SerialChain::from_urdf_str(xml, &self.tool)?,
+        let read = match &self.robot {
+            RobotSource::File(path) => {
+                SerialChain::from_urdf_file_with(path, &self.tool, &self.urdf)?
+            }
+            RobotSource::Text(xml) => SerialChain::from_urdf_str_with(xml, &self.tool, &self.urdf)?,
         };
+        let (chain, warnings) = (read.chain, read.warnings);
         let n = chain.dof();
         selfmotion_linalg::check::check_shape("theta0", self.theta0.len(), 1, n, 1)?;
         let limits = (0..n)
@@ -329,6 +340,7 @@ impl ChainScenario {
             dynamics: ChainDynamics::new(chain, Friction::Viscous)?,
             limits,
             theta0: self.theta0.clone(),
+            warnings,
         })
     }
 

@@ -134,6 +134,9 @@ pub fn run(k_s: f64, t1: f64, max_steps: usize) -> Result<DemoRun, String> {
     let scenario = ChainScenario::panda(RobotSource::File(panda_urdf()), k_s, GAMMA0)
         .map_err(|e| format!("{name}: {e}"))?;
     let setup = scenario.setup().map_err(|e| format!("{name}: {e}"))?;
+    for warning in &setup.warnings {
+        eprintln!("{name}: URDF: {warning}");
+    }
     let (closed_loop, y0) = scenario.build().map_err(|e| format!("{name}: {e}"))?;
     let mut closed_loop = closed_loop
         .with_speed_limit(SPEED_LIMIT)
