@@ -1,0 +1,57 @@
+//! Scenario files: one TOML file that names every choice of a closed-loop run
+//! of the adaptive controller of Tatlicioglu et al. (2009) (robot, task,
+//! reference trajectory, gains and estimator, plant, integrator), read with
+//! [`Scenario::read`], validated and completed with every default by
+//! [`Scenario::resolve`], and run by [`Resolved::simulate`].
+//!
+//! ```toml
+//! [robot]
+//! kind = "paper"          # the paper's 3-link arm, eq. (68) with ERRATA E1
+//!
+//! [controller]
+//! k_s = 2.0
+//! initial_estimate = { fraction = 0.5 }
+//!
+//! [run]
+//! t1 = 40.0
+//! ```
+//!
+//! The commented examples `scenarios/paper.toml` and
+//! `scenarios/panda_circle.toml` of the repository document every field.
+//!
+//! # Why a crate of its own
+//! The file format is a layer above `selfmotion-sim` (it builds that crate's
+//! [`paper_loop`](selfmotion_sim::paper::paper_loop) and
+//! [`ChainScenario`](selfmotion_sim::ChainScenario)) and it brings serde and
+//! toml, which a user who builds loops in code does not need. A feature of
+//! `selfmotion-sim` would do the same for the dependencies, but would mix a
+//! file format into the simulator's modules; as a crate it is one dependency
+//! for a downstream tool that wants the files without the `selfmotion` CLI,
+//! and the CLI is a thin shell over it.
+//!
+//! # What it covers (and not yet)
+//! Robots: the paper's arm (`kind = "paper"`) and URDF serial chains
+//! (`kind = "urdf"`, the tool-position task m = 3 with the normalized
+//! joint-limit sub-task of [`ChainScenario`](selfmotion_sim::ChainScenario)).
+//! Trajectories: the paper's (for the paper's arm) and a circle or a
+//! figure-eight through `x(θ(t0))` (for chains). The plant is the continuous
+//! model plant. General planar arms, straight lines, locked joints and the
+//! sampled-data plant are not expressible yet (issue 14).
+//!
+//! # Errors
+//! Every error names the file and the field; a TOML syntax error, an unknown
+//! key or a value of the wrong type also names the line and column
+//! ([`ScenarioFileError`]).
+
+mod error;
+mod file;
+mod resolve;
+mod run;
+
+pub use error::ScenarioFileError;
+pub use file::{
+    Controller, Estimator, InitialEstimate, Plant, PlantKind, Robot, RobotKind, Run, Scenario,
+    Subtask, Task, TaskKind, Trajectory, TrajectoryKind, UpdateLaw,
+};
+pub use resolve::Resolved;
+pub use run::{Built, Outcome, tracking_error};
