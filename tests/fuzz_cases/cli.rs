@@ -32,9 +32,11 @@ pub fn command_line(data: &[u8]) {
     let args = std::iter::once("selfmotion").chain(text.split('\0'));
     match options::Cli::try_parse_from(args) {
         Ok(cli) => {
-            let options::Command::Inspect(args) = cli.command;
-            if let Ok(options) = args.options() {
-                assert!(options.coulomb.is_none_or(|s| s.is_finite() && s > 0.0));
+            // `check` and `run` take only a path: clap alone parses them.
+            if let options::Command::Inspect(args) = cli.command {
+                if let Ok(options) = args.options() {
+                    assert!(options.coulomb.is_none_or(|s| s.is_finite() && s > 0.0));
+                }
             }
         }
         Err(e) => assert!(!e.to_string().is_empty()),

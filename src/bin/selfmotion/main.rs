@@ -1,7 +1,8 @@
 //! `selfmotion`: command-line tools on the library. `selfmotion inspect`
 //! prints a model's `M`, `N`, regressors, inverse dynamics and task
 //! kinematics at given joint states as JSON, for comparison with other tools;
-//! `selfmotion inspect --help` says how.
+//! `selfmotion inspect --help` says how. `selfmotion check` and `selfmotion
+//! run` validate and run scenario files (`selfmotion_scenario`).
 
 mod options;
 mod report;
@@ -10,9 +11,10 @@ mod states;
 
 use clap::Parser;
 use clap::error::{ContextKind, ContextValue, ErrorKind};
-use options::{Cli, Command, Options, StateSource};
+use options::{Cli, Command, Options, RunArgs, StateSource};
 use report::Report;
 use robot::Robot;
+use selfmotion_scenario::Resolved;
 use std::io::Write;
 use std::process::ExitCode;
 
@@ -31,10 +33,18 @@ fn main() -> ExitCode {
         Err(e) => return fail(&command_line_message(&e)),
     };
     let result = match cli.command {
-        Command::Inspect(args) => args.options().and_then(|options| inspect(&options)),
+        Command::Inspect(args) => args
+            .options()
+            .and_then(|options| inspect(&options))
+            .map(|()| ExitCode::SUCCESS),
+        Command::Check(args) => Resolved::read(&args.scenario)
+            .map_err(|e| e.to_string())
+            .and_then(|resolved| print(resolved.to_toml().trim_end()))
+            .map(|()| ExitCode::SUCCESS),
+        Command::Run(args) => run(&args),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(message) => fail(&message),
     }
 }
@@ -130,6 +140,36 @@ fn inspect(options: &Options) -> Result<(), String> {
     }
     .map_err(|e| format!("JSON output: {e}"))?;
     print(&text)
+}
+
+/// Exit status of a run that stopped before its end time.
+const RUN_FAILED: u8 = 1;
+
+/// `selfmotion run`: resolves the scenario, runs it, writes `run.csv` and
+/// `report.md` into `--out`; status 1 if the run stopped before t1.
+fn run(args: &RunArgs) -> Result<ExitCode, String> {
+    let resolved = Resolved::read(&args.scenario).map_err(|e| e.to_string())?;
+    let outcome = resolved.simulate().map_err(|e| e.to_string())?;
+    let out = &args.out;
+    let cannot = |what: &str, e: std::io::Error| format!("cannot write {what}: {e}");
+    std::fs::create_dir_all(out).map_err(|e| cannot(&out.display().to_string(), e))?;
+    let csv = out.join("run.csv");
+    let file = std::fs::File::create(&csv).map_err(|e| cannot(&csv.display().to_string(), e))?;
+    outcome
+        .recording
+        .table
+        .write_csv(std::io::BufWriter::new(file))
+        .map_err(|e| cannot(&csv.display().to_string(), e))?;
+    let report = out.join("report.md");
+    std::fs::write(&report, resolved.report(&outcome))
+        .map_err(|e| cannot(&report.display().to_string(), e))?;
+    match &outcome.recording.failure {
+        None => Ok(ExitCode::SUCCESS),
+        Some(failure) => {
+            eprintln!("selfmotion: run failed: {failure}");
+            Ok(ExitCode::from(RUN_FAILED))
+        }
+    }
 }
 
 /// Writes `text` and a newline to stdout.

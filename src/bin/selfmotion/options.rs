@@ -24,6 +24,43 @@ pub struct Cli {
 pub enum Command {
     /// A model's dynamics and kinematics at joint states, as JSON.
     Inspect(InspectArgs),
+    /// Validate a scenario file and print it with every default filled in (TOML).
+    Check(CheckArgs),
+    /// Run a scenario file: DIR/run.csv (every sample) and DIR/report.md.
+    Run(RunArgs),
+}
+
+/// Notes printed after the options of `selfmotion check` and `selfmotion run`.
+const SCENARIO_NOTES: &str = "\
+SCENARIO is a TOML file with the sections [robot], [task], [trajectory], [controller],
+[plant] and [run]; scenarios/paper.toml and scenarios/panda_circle.toml in the
+repository are commented examples of every field.
+
+Exit status: 0 on success; 1 when the run stops before t1 (report.md names the
+failure and its time); 2 on bad input (unreadable file, bad TOML, an unknown key,
+a wrong type, a value out of range, a missing URDF, an unknown tool frame), with
+a one-line message on stderr naming the file, the field and, for TOML errors, the
+line and column.";
+
+/// The options of `selfmotion check`.
+#[derive(Debug, Args)]
+#[command(after_help = SCENARIO_NOTES)]
+pub struct CheckArgs {
+    /// The scenario file.
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: PathBuf,
+}
+
+/// The options of `selfmotion run`.
+#[derive(Debug, Args)]
+#[command(after_help = SCENARIO_NOTES)]
+pub struct RunArgs {
+    /// The scenario file.
+    #[arg(value_name = "SCENARIO.toml")]
+    pub scenario: PathBuf,
+    /// The output folder (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
 }
 
 /// Notes printed after the options by `selfmotion inspect --help`.
