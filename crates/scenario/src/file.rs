@@ -211,15 +211,24 @@ pub enum PlantKind {
     /// The model with the true φ, integrated with the controller as one ODE.
     #[default]
     Model,
+    /// Sampled data, as on a real robot: every `period` the model plant
+    /// (integrated with the `[run]` tolerances) is measured, the controller
+    /// steps its own state over the period and its torque is held over the
+    /// next ([`selfmotion_sim::simulate_sampled`]); one recorded row per
+    /// period (`run.sample_interval` is not used).
+    Sampled,
 }
 
 /// `[plant]`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Plant {
-    /// `"model"` (default, the only plant so far).
+    /// `"model"` (default) or `"sampled"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kind: Option<PlantKind>,
+    /// Sampled only: the control period (s), > 0; default 0.001 (1 kHz).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
 }
 
 /// `[run]`.

@@ -34,9 +34,10 @@
 //! (`kind = "urdf"`, the tool-position task m = 3 with the normalized
 //! joint-limit sub-task of [`ChainScenario`](selfmotion_sim::ChainScenario)).
 //! Trajectories: the paper's (for the paper's arm) and a circle or a
-//! figure-eight through `x(θ(t0))` (for chains). The plant is the continuous
-//! model plant. General planar arms, straight lines, locked joints and the
-//! sampled-data plant are not expressible yet (issue 14).
+//! figure-eight through `x(θ(t0))` (for chains). The plant is the model,
+//! integrated with the controller as one ODE or driven by a sampled-data
+//! controller. General planar arms, straight lines, locked joints, drive
+//! limits and noise are not expressible yet (issue 14).
 //!
 //! # Errors
 //! Every error names the file and the field; a TOML syntax error, an unknown

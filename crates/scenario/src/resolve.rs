@@ -96,9 +96,7 @@ impl Scenario {
             },
             trajectory,
             controller,
-            plant: Plant {
-                kind: Some(s.plant.kind.unwrap_or(PlantKind::Model)),
-            },
+            plant: resolve_plant(&s.plant, &invalid)?,
             run,
         };
         let resolved = Resolved {
@@ -445,6 +443,35 @@ fn resolve_controller(
         estimator: Some(estimator),
     };
     Ok((controller, built))
+}
+
+/// Default control period of the sampled plant (s).
+pub const PERIOD: f64 = 1e-3;
+
+fn resolve_plant(
+    p: &Plant,
+    invalid: &impl Fn(&str, String) -> ScenarioFileError,
+) -> Result<Plant, ScenarioFileError> {
+    match p.kind.unwrap_or(PlantKind::Model) {
+        PlantKind::Model => match p.period {
+            Some(_) => Err(invalid(
+                "plant.period",
+                "only for kind = \"sampled\"".into(),
+            )),
+            None => Ok(Plant {
+                kind: Some(PlantKind::Model),
+                period: None,
+            }),
+        },
+        PlantKind::Sampled => Ok(Plant {
+            kind: Some(PlantKind::Sampled),
+            period: Some(positive(
+                "plant.period",
+                p.period.unwrap_or(PERIOD),
+                invalid,
+            )?),
+        }),
+    }
 }
 
 fn resolve_run(

@@ -1,13 +1,16 @@
 //! A resolved scenario built into the library's closed loop and run.
 
 use crate::error::ScenarioFileError;
-use crate::file::{InitialEstimate, RobotKind, UpdateLaw};
+use crate::file::{InitialEstimate, PlantKind, RobotKind, UpdateLaw};
 use crate::resolve::{Resolved, curve_shape};
+use selfmotion_control::SubTask;
 use selfmotion_estimation::Update;
+use selfmotion_kinematics::TaskMap;
+use selfmotion_model::Dynamics;
 use selfmotion_sim::paper::{PaperLoop, PaperOptions, paper_loop};
 use selfmotion_sim::{
-    ChainEstimate, ChainLoop, ChainScenario, Curve, Dopri5Options, Recording, RobotSource, Table,
-    simulate,
+    ChainEstimate, ChainLoop, ChainScenario, ClosedLoop, Curve, Dopri5Options, Recording,
+    RobotSource, SampledRecording, Stats, Table, Trajectory, simulate, simulate_sampled,
 };
 use std::fmt::Write as _;
 use std::time::{Duration, Instant};
@@ -20,13 +23,45 @@ pub enum Built {
     Chain(Box<ChainLoop>, Vec<f64>),
 }
 
-/// A finished run: its recording and the wall-clock time of the integration.
+/// A finished run: its table, how it ended and the wall-clock time of the
+/// integration.
 #[derive(Debug)]
 pub struct Outcome {
-    /// Samples, and the failure with its time if the run stopped before t1.
-    pub recording: Recording,
+    /// One row per sample (continuous plant) or per period (sampled plant),
+    /// from t0 to t1 or to the failure.
+    pub table: Table,
+    /// `None` if the run reached t1; otherwise why it stopped, with the time.
+    pub failure: Option<String>,
+    /// The integrator's work (continuous plant only).
+    pub stats: Option<Stats>,
     /// Wall-clock time of the integration (not of the loop's assembly).
     pub elapsed: Duration,
+}
+
+impl Outcome {
+    /// Whether the run reached its end time without failing.
+    #[must_use]
+    pub fn completed(&self) -> bool {
+        self.failure.is_none()
+    }
+
+    fn continuous(recording: Recording, elapsed: Duration) -> Self {
+        Self {
+            table: recording.table,
+            failure: recording.failure.map(|e| e.to_string()),
+            stats: Some(recording.stats),
+            elapsed,
+        }
+    }
+
+    fn sampled<E: std::fmt::Display>(recording: SampledRecording<E>, elapsed: Duration) -> Self {
+        Self {
+            table: recording.table,
+            failure: recording.failure.map(|e| e.to_string()),
+            stats: None,
+            elapsed,
+        }
+    }
 }
 
 /// `‖e‖ = ‖x_d − x‖` per row of `table` (m), from its columns `e1, e2, …`.
@@ -203,22 +238,58 @@ impl Resolved {
             r.t1.unwrap_or_default(),
             r.sample_interval.unwrap_or_default(),
         );
+        let period = match self.scenario.plant.kind {
+            Some(PlantKind::Sampled) => self.scenario.plant.period,
+            _ => None,
+        };
+        match self.build()? {
+            Built::Paper(closed_loop, y0) => self.run_loop(*closed_loop, &y0, t1, dt, period),
+            Built::Chain(closed_loop, y0) => self.run_loop(*closed_loop, &y0, t1, dt, period),
+        }
+    }
+
+    /// Runs `closed_loop` from `y0` over `[0, t1]`: continuously, sampled
+    /// every `dt`, or with a sampled-data controller of period `period`.
+    fn run_loop<P, D, T, S, R>(
+        &self,
+        mut closed_loop: ClosedLoop<P, D, T, S, R>,
+        y0: &[f64],
+        t1: f64,
+        dt: f64,
+        period: Option<f64>,
+    ) -> Result<Outcome, ScenarioFileError>
+    where
+        P: Dynamics,
+        D: Dynamics,
+        T: TaskMap,
+        S: SubTask,
+        R: Trajectory,
+    {
         let integrator = self.integrator();
-        let built = self.build()?;
-        let start = Instant::now();
-        let recording = match built {
-            Built::Paper(mut closed_loop, y0) => {
-                simulate(&mut closed_loop, &y0, 0.0, t1, dt, integrator)
+        match period {
+            None => {
+                let start = Instant::now();
+                let recording = simulate(&mut closed_loop, y0, 0.0, t1, dt, integrator)
+                    .map_err(|e| self.invalid("run", e))?;
+                Ok(Outcome::continuous(recording, start.elapsed()))
             }
-            Built::Chain(mut closed_loop, y0) => {
-                simulate(&mut closed_loop, &y0, 0.0, t1, dt, integrator)
+            Some(period) => {
+                let mut parts = closed_loop
+                    .into_sampled(0.0, y0, integrator)
+                    .map_err(|e| self.invalid("plant", e))?;
+                let start = Instant::now();
+                let recording = simulate_sampled(
+                    &mut parts.plant,
+                    &mut parts.controller,
+                    &parts.trajectory,
+                    t1,
+                    period,
+                    Some(parts.truth.as_ref()),
+                )
+                .map_err(|e| self.invalid("plant.period", e))?;
+                Ok(Outcome::sampled(recording, start.elapsed()))
             }
         }
-        .map_err(|e| self.invalid("run", e))?;
-        Ok(Outcome {
-            recording,
-            elapsed: start.elapsed(),
-        })
     }
 
     /// `report.md` of a run: how it ended (completed, or the failure with
@@ -226,12 +297,12 @@ impl Resolved {
     /// time, and the resolved scenario.
     #[must_use]
     pub fn report(&self, outcome: &Outcome) -> String {
-        let table = &outcome.recording.table;
+        let table = &outcome.table;
         let errors = tracking_error(table);
         let t_end = table.rows().last().and_then(|r| r.first()).copied();
         let mut text = String::new();
         let _ = writeln!(text, "# selfmotion run: {}\n", self.file.display());
-        let _ = match &outcome.recording.failure {
+        let _ = match &outcome.failure {
             None => writeln!(
                 text,
                 "Completed: t1 = {} s reached.\n",
@@ -249,8 +320,9 @@ impl Resolved {
         if let Some(last) = errors.last() {
             let _ = writeln!(text, "| final ‖e‖ (m) | {last:.3e} |");
         }
-        let stats = &outcome.recording.stats;
-        let _ = writeln!(text, "| integrator work | {stats:?} |");
+        if let Some(stats) = &outcome.stats {
+            let _ = writeln!(text, "| integrator work | {stats:?} |");
+        }
         let _ = writeln!(
             text,
             "| run time (s, wall clock) | {:.3} |",

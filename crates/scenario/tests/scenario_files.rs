@@ -47,6 +47,10 @@ fn with_t1(resolved: &Resolved, t1: f64) -> Resolved {
 #[test]
 fn resolved_scenarios_read_back_to_themselves() {
     let minimal = file("minimal.toml", "[robot]\nkind = \"paper\"\n");
+    let sampled = file(
+        "sampled.toml",
+        "[robot]\nkind = \"paper\"\n[plant]\nkind = \"sampled\"\n",
+    );
     let chain_defaults = file(
         "chain_defaults.toml",
         &format!(
@@ -61,6 +65,7 @@ fn resolved_scenarios_read_back_to_themselves() {
         repo("scenarios/paper.toml"),
         repo("scenarios/panda_circle.toml"),
         minimal,
+        sampled,
         chain_defaults,
     ] {
         let resolved = Resolved::read(&path).unwrap_or_else(|e| panic!("{e}"));
@@ -82,7 +87,7 @@ fn paper_toml_runs_bit_for_bit_as_the_xtask_protocol_run() {
         &Resolved::read(&repo("scenarios/paper.toml")).expect("paper.toml"),
         t1,
     );
-    let ours = resolved.simulate().expect("runs").recording;
+    let ours = resolved.simulate().expect("runs");
     // What xtask/src/reproduce/runs.rs `run` does for the k_s = 2 protocol run.
     let rtol = 1e-9;
     let mut options = PaperOptions {
@@ -101,7 +106,7 @@ fn paper_toml_runs_bit_for_bit_as_the_xtask_protocol_run() {
     assert!(ours.completed() && theirs.completed());
     assert_eq!(ours.table.rows().len(), 101);
     assert_eq!(bits(&ours.table), bits(&theirs.table));
-    assert_eq!(ours.stats, theirs.stats);
+    assert_eq!(ours.stats, Some(theirs.stats));
 }
 
 #[test]
@@ -118,7 +123,7 @@ fn panda_circle_toml_runs_bit_for_bit_as_the_demo() {
     assert!(matches!(&same.robot, RobotSource::File(p) if p.ends_with("robots/panda.urdf")));
     same.robot = demo.robot.clone();
     assert_eq!(same, demo);
-    let ours = resolved.simulate().expect("runs").recording;
+    let ours = resolved.simulate().expect("runs");
     let (closed_loop, y0) = demo.build().expect("demo loop");
     let mut closed_loop = closed_loop.with_speed_limit(20.0).expect("limit");
     let integrator = Dopri5Options {
@@ -195,6 +200,8 @@ fn out_of_range_values_name_their_field() {
             "controller.estimator.gamma0",
         ),
         ("run", "rtol = 0.5", "run.rtol"),
+        ("plant", "kind = \"sampled\"\nperiod = 0.0", "plant.period"),
+        ("plant", "period = 1e-3", "plant.period"),
         ("run", "t1 = -1.0", "run.t1"),
         ("run", "max_steps = 0", "run.max_steps"),
         ("run", "sample_interval = 100.0", "run.sample_interval"),
@@ -284,4 +291,53 @@ fn inconsistent_sizes_name_the_field() {
         "controller.initial_estimate",
         None,
     );
+}
+
+/// `‖θ(t) − θ_ref(t)‖∞` at the rows of `table` whose time is in `reference`.
+fn theta_gap(table: &Table, reference: &Table) -> f64 {
+    let col = |t: &Table, name: &str| t.column(name).expect("column");
+    let (t, tr) = (col(table, "t"), col(reference, "t"));
+    let mut gap: f64 = 0.0;
+    for j in 1..=3 {
+        let (a, b) = (
+            col(table, &format!("theta{j}")),
+            col(reference, &format!("theta{j}")),
+        );
+        for (k, tk) in t.iter().enumerate() {
+            if let Some(i) = tr.iter().position(|s| (s - tk).abs() < 1e-12) {
+                gap = gap.max((a[k] - b[i]).abs());
+            }
+        }
+    }
+    gap
+}
+
+#[test]
+fn the_sampled_plant_converges_to_the_continuous_run_at_first_order() {
+    let paper = Resolved::read(&repo("scenarios/paper.toml")).expect("paper.toml");
+    let continuous = with_t1(&paper, 0.5).simulate().expect("runs");
+    assert!(continuous.completed());
+    let mut gaps = Vec::new();
+    for period in [2e-3, 1e-3, 5e-4, 2.5e-4] {
+        let mut scenario = with_t1(&paper, 0.5).scenario;
+        scenario.plant.kind = Some(selfmotion_scenario::PlantKind::Sampled);
+        scenario.plant.period = Some(period);
+        let sampled = scenario
+            .resolve(&paper.file)
+            .expect("valid")
+            .simulate()
+            .expect("runs");
+        assert!(sampled.completed(), "{:?}", sampled.failure);
+        // One row per period.
+        assert_eq!(
+            sampled.table.rows().len(),
+            (0.5 / period).round() as usize + 1
+        );
+        gaps.push(theta_gap(&sampled.table, &continuous.table));
+    }
+    // A zero-order hold: the gap halves with the period.
+    for w in gaps.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!((1.6..2.4).contains(&ratio), "gaps {gaps:?}");
+    }
 }

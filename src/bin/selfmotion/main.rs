@@ -156,14 +156,13 @@ fn run(args: &RunArgs) -> Result<ExitCode, String> {
     let csv = out.join("run.csv");
     let file = std::fs::File::create(&csv).map_err(|e| cannot(&csv.display().to_string(), e))?;
     outcome
-        .recording
         .table
         .write_csv(std::io::BufWriter::new(file))
         .map_err(|e| cannot(&csv.display().to_string(), e))?;
     let report = out.join("report.md");
     std::fs::write(&report, resolved.report(&outcome))
         .map_err(|e| cannot(&report.display().to_string(), e))?;
-    match &outcome.recording.failure {
+    match &outcome.failure {
         None => Ok(ExitCode::SUCCESS),
         Some(failure) => {
             eprintln!("selfmotion: run failed: {failure}");
