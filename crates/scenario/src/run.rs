@@ -225,13 +225,14 @@ impl Resolved {
     }
 
     /// Builds the loop and integrates it over `[0, run.t1]` with the
-    /// integrator of [`Resolved::integrator`], sampling every
-    /// `run.sample_interval`.
+    /// integrator of [`Resolved::integrator`]: the continuous plant sampled
+    /// every `run.sample_interval`, or the sampled plant one row per
+    /// `plant.period`.
     ///
     /// # Errors
     /// As [`Resolved::build`], or [`ScenarioFileError::Invalid`] if the
     /// integrator refuses its settings. A run that fails on the way is not
-    /// an error: [`Outcome::recording`] says when and why it stopped.
+    /// an error: [`Outcome::failure`] says when and why it stopped.
     pub fn simulate(&self) -> Result<Outcome, ScenarioFileError> {
         let r = &self.scenario.run;
         let (t1, dt) = (
