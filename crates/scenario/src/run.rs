@@ -167,6 +167,7 @@ impl Resolved {
         Some(ChainScenario {
             robot: RobotSource::File(robot.path.clone().unwrap_or_default()),
             tool: robot.tool.clone().unwrap_or_default(),
+            urdf: Default::default(),
             theta0: robot.theta0.clone().unwrap_or_default(),
             dtheta0: robot.dtheta0.clone().unwrap_or_default(),
             gains: self.gains,
