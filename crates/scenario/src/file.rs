@@ -4,6 +4,7 @@
 //! same type with every field present, so it prints and reads back as a file).
 
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 /// A scenario file: `[robot]` is required, every other section optional.
@@ -63,6 +64,13 @@ pub struct Robot {
     /// URDF only: length scale ℓ of the inertia certificate (m); default 0.1.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub length_scale: Option<f64>,
+    /// URDF only: joints held at a position, `{ name = value }` (rad or m,
+    /// inside the joint's limits), such as a gripper's fingers or a joint of
+    /// the path (it then leaves the chain, and θ(t0) has one value fewer);
+    /// the URDF reader's locked joints ([`selfmotion_model::chain::UrdfOptions`]).
+    /// Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lock: Option<BTreeMap<String, f64>>,
 }
 
 /// The task coordinates.

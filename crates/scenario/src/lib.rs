@@ -36,8 +36,9 @@
 //! Trajectories: the paper's (for the paper's arm) and a circle or a
 //! figure-eight through `x(θ(t0))` (for chains). The plant is the model,
 //! integrated with the controller as one ODE or driven by a sampled-data
-//! controller. General planar arms, straight lines, locked joints, drive
-//! limits and noise are not expressible yet (issue 14).
+//! controller. URDF joints can be locked (`[robot.lock]`). General planar
+//! arms, straight lines, drive limits and noise are not expressible yet
+//! (issue 14).
 //!
 //! # Errors
 //! Every error names the file and the field; a TOML syntax error, an unknown

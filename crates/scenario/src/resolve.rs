@@ -7,8 +7,10 @@ use crate::file::{
 };
 use selfmotion_control::{Gains, GainsBuilder};
 use selfmotion_model::ModelError;
+use selfmotion_model::chain::UrdfOptions;
 use selfmotion_sim::paper::THETA0;
 use selfmotion_sim::{ChainScenarioError, RobotSource};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Default `Γ(t0)` scale (the paper's `Γ(t0) = I`).
@@ -44,6 +46,11 @@ pub struct Resolved {
     pub gains: Gains,
     /// Joints n.
     pub dof: usize,
+    /// What the URDF reader accepted but a user should know (a root link's
+    /// inertia ignored, a massless link with an inertia, …), as text; the
+    /// library does not print them (`selfmotion check` and `run` do, on
+    /// stderr, and the report lists them).
+    pub warnings: Vec<String>,
 }
 
 impl Scenario {
@@ -84,7 +91,7 @@ impl Scenario {
             message,
         };
         let s = self;
-        let robot = resolve_robot(&s.robot, file, &invalid)?;
+        let (robot, warnings) = resolve_robot(&s.robot, file, &invalid)?;
         let n = robot.theta0.as_ref().map_or(0, Vec::len);
         let trajectory = resolve_trajectory(&s.trajectory, s.robot.kind, &invalid)?;
         let (controller, gains) = resolve_controller(&s.controller, s.robot.kind, n, &invalid)?;
@@ -104,6 +111,7 @@ impl Scenario {
             scenario,
             gains,
             dof: n,
+            warnings,
         };
         // What only the assembled loop can tell (the admissible set, Γ(t0)).
         resolved.check_build()?;
@@ -174,13 +182,14 @@ fn resolve_robot(
     r: &Robot,
     file: &Path,
     invalid: &impl Fn(&str, String) -> ScenarioFileError,
-) -> Result<Robot, ScenarioFileError> {
+) -> Result<(Robot, Vec<String>), ScenarioFileError> {
     match r.kind {
         RobotKind::Paper => {
             for (field, given) in [
                 ("robot.path", r.path.is_some()),
                 ("robot.tool", r.tool.is_some()),
                 ("robot.length_scale", r.length_scale.is_some()),
+                ("robot.lock", r.lock.is_some()),
             ] {
                 if given {
                     return Err(invalid(field, "only for kind = \"urdf\"".into()));
@@ -198,14 +207,16 @@ fn resolve_robot(
             }
             let dtheta0 = r.dtheta0.clone().unwrap_or(vec![0.0; 3]);
             finite_list("robot.dtheta0", &dtheta0, 3, invalid)?;
-            Ok(Robot {
+            let robot = Robot {
                 kind: RobotKind::Paper,
                 path: None,
                 tool: None,
                 theta0: Some(theta0),
                 dtheta0: Some(dtheta0),
                 length_scale: None,
-            })
+                lock: None,
+            };
+            Ok((robot, Vec::new()))
         }
         RobotKind::Urdf => {
             let path = r
@@ -234,6 +245,7 @@ fn resolve_robot(
             let probe = selfmotion_sim::ChainScenario {
                 robot: RobotSource::File(path.clone()),
                 tool: tool.clone(),
+                urdf: urdf_options(r.lock.as_ref()),
                 theta0: theta0.clone(),
                 ..selfmotion_sim::ChainScenario::panda(RobotSource::Text(String::new()), 0.0, 1.0)
                     .map_err(|e| invalid("robot", e.to_string()))?
@@ -248,6 +260,13 @@ fn resolve_robot(
                 ChainScenarioError::Model(ModelError::Dimension { .. }) => {
                     invalid("robot.theta0", e.to_string())
                 }
+                // What the reader says of a locked joint: an unknown or fixed
+                // name, a joint locked twice, a value outside its limits.
+                ChainScenarioError::Model(
+                    ModelError::UnknownJoint { .. }
+                    | ModelError::Urdf { .. }
+                    | ModelError::InElement { .. },
+                ) if r.lock.is_some() => invalid("robot.lock", e.to_string()),
                 _ => invalid("robot.path", e.to_string()),
             })?;
             let n = setup.theta0.len();
@@ -259,14 +278,17 @@ fn resolve_robot(
                 r.length_scale.unwrap_or(LENGTH_SCALE),
                 invalid,
             )?;
-            Ok(Robot {
+            let robot = Robot {
                 kind: RobotKind::Urdf,
                 path: Some(path),
                 tool: Some(tool),
                 theta0: Some(theta0),
                 dtheta0: Some(dtheta0),
                 length_scale: Some(length_scale),
-            })
+                lock: r.lock.clone(),
+            };
+            let warnings = setup.warnings.iter().map(ToString::to_string).collect();
+            Ok((robot, warnings))
         }
     }
 }
@@ -518,4 +540,13 @@ fn resolve_run(
         max_steps: Some(max_steps),
         speed_limit: Some(speed),
     })
+}
+
+/// The URDF reader's options for the joints of `robot.lock`.
+pub(crate) fn urdf_options(lock: Option<&BTreeMap<String, f64>>) -> UrdfOptions {
+    lock.into_iter()
+        .flatten()
+        .fold(UrdfOptions::default(), |options, (name, &value)| {
+            options.lock(name.clone(), value)
+        })
 }

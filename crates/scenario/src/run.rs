@@ -167,7 +167,7 @@ impl Resolved {
         Some(ChainScenario {
             robot: RobotSource::File(robot.path.clone().unwrap_or_default()),
             tool: robot.tool.clone().unwrap_or_default(),
-            urdf: Default::default(),
+            urdf: crate::resolve::urdf_options(robot.lock.as_ref()),
             theta0: robot.theta0.clone().unwrap_or_default(),
             dtheta0: robot.dtheta0.clone().unwrap_or_default(),
             gains: self.gains,
@@ -296,7 +296,7 @@ impl Resolved {
 
     /// `report.md` of a run: how it ended (completed, or the failure with
     /// its time), the largest and the final tracking error `‖e‖`, the run
-    /// time, and the resolved scenario.
+    /// time, the URDF reader's warnings if any, and the resolved scenario.
     #[must_use]
     pub fn report(&self, outcome: &Outcome) -> String {
         let table = &outcome.table;
@@ -330,6 +330,12 @@ impl Resolved {
             "| run time (s, wall clock) | {:.3} |",
             outcome.elapsed.as_secs_f64()
         );
+        if !self.warnings.is_empty() {
+            let _ = writeln!(text, "\n## URDF warnings\n");
+            for warning in &self.warnings {
+                let _ = writeln!(text, "- {warning}");
+            }
+        }
         let _ = writeln!(
             text,
             "\n## Resolved scenario\n\n```toml\n{}```",

@@ -341,3 +341,58 @@ fn the_sampled_plant_converges_to_the_continuous_run_at_first_order() {
         assert!((1.6..2.4).contains(&ratio), "gaps {gaps:?}");
     }
 }
+
+#[test]
+fn a_locked_urdf_joint_leaves_the_chain_and_bad_locks_name_robot_lock() {
+    let panda = repo("robots/panda.urdf").display().to_string();
+    let six = "[0.3, -0.5, -0.4, -2.2, 0.4, 1.3]";
+    let locked = |lock: &str, theta0: &str| {
+        format!(
+            "{}[robot.lock]\n{lock}\n",
+            chain(&panda, "panda_tool", theta0).replacen(
+                "[controller.estimator]",
+                "[controller]\ninitial_estimate = { fraction = 0.9 }\n[controller.estimator]",
+                1
+            )
+        )
+    };
+    let resolved = resolve_text("locked.toml", &locked("panda_joint7 = 0.3", six)).expect("valid");
+    assert_eq!(resolved.dof, 6);
+    assert!(resolved.warnings.is_empty(), "{:?}", resolved.warnings);
+    // The lock survives the round trip and reaches the chain scenario.
+    let again = resolve_text("locked_again.toml", &resolved.to_toml()).expect("reads back");
+    assert_eq!(again.scenario, resolved.scenario);
+    let chain_scenario = resolved.chain_scenario().expect("a chain");
+    assert_eq!(
+        chain_scenario.urdf.locked,
+        vec![("panda_joint7".to_string(), 0.3)]
+    );
+    // Seven values for the six joints left: θ(t0) is at fault.
+    refused(
+        "locked_seven.toml",
+        &locked("panda_joint7 = 0.3", PANDA_THETA0),
+        "robot.theta0",
+        None,
+    );
+    // An unknown joint and a value outside the joint's limits: robot.lock.
+    let m = refused(
+        "lock_unknown.toml",
+        &locked("no_such_joint = 0.0", six),
+        "robot.lock",
+        None,
+    );
+    assert!(m.contains("no_such_joint"), "{m}");
+    refused(
+        "lock_range.toml",
+        &locked("panda_joint7 = 9.0", six),
+        "robot.lock",
+        None,
+    );
+    // The paper's arm has no URDF to lock joints of.
+    refused(
+        "lock_paper.toml",
+        "[robot]\nkind = \"paper\"\nlock = { a = 0.0 }\n",
+        "robot.lock",
+        None,
+    );
+}

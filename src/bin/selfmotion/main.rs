@@ -39,7 +39,10 @@ fn main() -> ExitCode {
             .map(|()| ExitCode::SUCCESS),
         Command::Check(args) => Resolved::read(&args.scenario)
             .map_err(|e| e.to_string())
-            .and_then(|resolved| print(resolved.to_toml().trim_end()))
+            .and_then(|resolved| {
+                warn(&resolved);
+                print(resolved.to_toml().trim_end())
+            })
             .map(|()| ExitCode::SUCCESS),
         Command::Run(args) => run(&args),
     };
@@ -145,10 +148,18 @@ fn inspect(options: &Options) -> Result<(), String> {
 /// Exit status of a run that stopped before its end time.
 const RUN_FAILED: u8 = 1;
 
+/// The URDF reader's warnings of a scenario, on stderr.
+fn warn(resolved: &Resolved) {
+    for warning in &resolved.warnings {
+        eprintln!("warning: {}: {warning}", resolved.file.display());
+    }
+}
+
 /// `selfmotion run`: resolves the scenario, runs it, writes `run.csv` and
 /// `report.md` into `--out`; status 1 if the run stopped before t1.
 fn run(args: &RunArgs) -> Result<ExitCode, String> {
     let resolved = Resolved::read(&args.scenario).map_err(|e| e.to_string())?;
+    warn(&resolved);
     let outcome = resolved.simulate().map_err(|e| e.to_string())?;
     let out = &args.out;
     let cannot = |what: &str, e: std::io::Error| format!("cannot write {what}: {e}");
