@@ -311,25 +311,8 @@ fn integration_allocates_nothing() {
 
 #[test]
 fn stage_outside_the_domain_rejects_the_step_instead_of_ending_the_run() {
-    let options = AdaptiveOptions {
-        rtol: 1e-8,
-        atol: 1e-12,
-        initial_step: Some(1.0),
-        ..Default::default()
-    };
-    let mut solver = Dop853::new(1, options).unwrap();
-    let outcome = solver
-        .integrate(
-            &mut PositiveDecay,
-            0.0,
-            &[1.0],
-            0.5,
-            Output::Steps,
-            |_, _| Ok(Control::Continue),
-        )
-        .expect("the solution never leaves the domain");
-    assert!(outcome.stats.rejected_steps >= 1);
-    assert!((solver.state()[0] - (-25.0_f64).exp()).abs() < 1e-12);
+    let mut solver = Dop853::new(1, common::first_step_too_long()).unwrap();
+    common::stage_outside_the_domain_rejects_the_step(&mut solver);
 }
 
 #[test]

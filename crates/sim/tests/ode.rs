@@ -695,23 +695,6 @@ proptest! {
 
 #[test]
 fn stage_outside_the_domain_rejects_the_step_instead_of_ending_the_run() {
-    let options = Dopri5Options {
-        rtol: 1e-8,
-        atol: 1e-12,
-        initial_step: Some(1.0),
-        ..Default::default()
-    };
-    let mut dopri = Dopri5::new(1, options).unwrap();
-    let outcome = dopri
-        .integrate(
-            &mut PositiveDecay,
-            0.0,
-            &[1.0],
-            0.5,
-            Output::Steps,
-            |_, _| Ok(Control::Continue),
-        )
-        .expect("the solution never leaves the domain");
-    assert!(outcome.stats.rejected_steps >= 1);
-    assert!((dopri.state()[0] - (-25.0_f64).exp()).abs() < 1e-12);
+    let mut solver = Dopri5::new(1, common::first_step_too_long()).unwrap();
+    common::stage_outside_the_domain_rejects_the_step(&mut solver);
 }

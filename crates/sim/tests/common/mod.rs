@@ -187,3 +187,32 @@ pub fn max_error(samples: &Samples, exact: impl Fn(f64) -> Vec<f64>) -> f64 {
         })
         .fold(0.0, f64::max)
 }
+
+/// Options that start with a step of 1 s, long enough for a trial stage of
+/// [`PositiveDecay`] from y = 1 to leave its domain.
+pub fn first_step_too_long() -> AdaptiveOptions {
+    AdaptiveOptions {
+        rtol: 1e-8,
+        atol: 1e-12,
+        initial_step: Some(1.0),
+        ..Default::default()
+    }
+}
+
+/// A trial stage outside the system's domain rejects the step and the run
+/// goes on to `e^{−25}` at t = 0.5 (`solver` made with
+/// [`first_step_too_long`]), instead of ending with the system's error.
+pub fn stage_outside_the_domain_rejects_the_step(solver: &mut impl Integrator) {
+    let outcome = solver
+        .integrate(
+            &mut PositiveDecay,
+            0.0,
+            &[1.0],
+            0.5,
+            Output::Steps,
+            |_, _| Ok(Control::Continue),
+        )
+        .expect("the solution never leaves the domain");
+    assert!(outcome.stats.rejected_steps >= 1);
+    assert!((solver.state()[0] - (-25.0_f64).exp()).abs() < 1e-12);
+}
