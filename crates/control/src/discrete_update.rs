@@ -84,7 +84,7 @@ use crate::SampledError;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt;
 use faer::linalg::matmul::matmul;
-use faer::{Accum, Col, ColRef, Mat, Par};
+use faer::{Accum, Col, ColRef, Mat, MatRef, Par};
 use selfmotion_estimation::{AdmissibleSet, StateLayout};
 
 use selfmotion_linalg::dense::gemv;
@@ -243,10 +243,12 @@ impl DiscreteUpdate {
         }
         // R_{k+1} = R_k + h Ṙ_k, and A = R_k + h WᵀW.
         let info = l.information();
-        for (idx, i) in info.clone().enumerate() {
-            next[i] = state[i] + h * rate[i];
-            self.system[(idx % p.max(1), idx / p.max(1))] = state[i];
+        let r_k = &state[info.clone()];
+        for ((r_next, &r), &r_rate) in next[info.clone()].iter_mut().zip(r_k).zip(&rate[info]) {
+            *r_next = r + h * r_rate;
         }
+        self.system
+            .copy_from(MatRef::from_column_major_slice(r_k, p, p));
         let w = start.weighted_regressor.as_ref();
         matmul(
             self.system.as_mut(),
