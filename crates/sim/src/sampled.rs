@@ -227,6 +227,7 @@ where
             &x_d,
             truth,
             [int_zz, int_projection],
+            table.columns().len(),
         ) {
             Ok(row) => row,
             Err(source) => {
@@ -261,8 +262,8 @@ where
     Ok(SampledRecording { table, failure })
 }
 
-/// The row of [`sampled_column_names`] at the controller's last sample, with
-/// the applied torque left zero for the caller.
+/// The row of [`sampled_column_names`] (`width` of them) at the controller's
+/// last sample, with the applied torque left zero for the caller.
 fn sample_row<P, D, T, S>(
     plant: &P,
     controller: &SampledController<D, T, S>,
@@ -271,6 +272,7 @@ fn sample_row<P, D, T, S>(
     x_d: &[f64],
     truth: Option<ColRef<'_, f64>>,
     [int_zz, int_projection]: [f64; 2],
+    width: usize,
 ) -> Result<Vec<f64>, ControlError>
 where
     P: Plant,
@@ -280,9 +282,9 @@ where
 {
     let c = controller.controller();
     let d = controller.diagnostics();
-    let (n, m) = (c.dof(), c.task_dim());
+    let n = c.dof();
     let truth_state = plant.true_state();
-    let mut row = Vec::with_capacity(sampled_column_names(n, m, c.num_parameters(), true).len());
+    let mut row = Vec::with_capacity(width);
     row.push(controller.last_sample_time().unwrap_or(truth_state.t));
     row.extend_from_slice(truth_state.theta);
     row.extend_from_slice(truth_state.dtheta);
