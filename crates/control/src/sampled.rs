@@ -82,8 +82,11 @@ pub struct Measurement<'a> {
 /// linearly implicit, unconditionally stable, first order in `h`); then one
 /// [`Controller::step`] at the new measurement gives `τ_k` and the rates the
 /// next period's update starts from. Bounded time: one controller evaluation,
-/// one p×p Cholesky factorization and `O(p²)` more per call, whatever `h`.
-/// Nothing is allocated after construction.
+/// one p×p Cholesky factorization and `O(p²)` more per call, whatever `h`;
+/// a step that leaves the admissible set adds at most
+/// [`crate::discrete_update::RETURN_ITERATIONS`] solves with that factor and
+/// that many plus [`crate::discrete_update::BISECTIONS`] evaluations of the
+/// set. Nothing is allocated after construction.
 ///
 /// **The reference is needed at the sample only.** The state's equations
 /// (31), (32), (46), (47) contain `θ`, `θ̇`, the applied torque and the state,
