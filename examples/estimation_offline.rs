@@ -125,7 +125,7 @@ fn filter_rate(
     est.write_derivative(tau.as_ref(), y, dy)?;
     let layout = est.layout();
     dy[layout.parameters()].fill(0.0);
-    dy[layout.information()].fill(0.0);
+    dy[layout.gain()].fill(0.0);
     Ok(())
 }
 

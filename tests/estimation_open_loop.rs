@@ -138,7 +138,7 @@ fn evaluate_at(sys: &mut OpenLoop, y: &[f64]) {
 /// `R φ̃` at a sample (`R = Γ⁻¹`, `φ̃ = φ − φ̂`).
 fn information_times_error(sys: &OpenLoop, y: &[f64]) -> Col<f64> {
     let layout = sys.est.layout();
-    let (parameters, information) = (layout.parameters(), layout.information());
+    let (parameters, information) = (layout.parameters(), layout.gain());
     let r = MatRef::from_column_major_slice(&y[6 + information.start..6 + information.end], 9, 9);
     let phi_hat = ColRef::from_slice(&y[6 + parameters.start..6 + parameters.end]);
     r * (&sys.phi - phi_hat)

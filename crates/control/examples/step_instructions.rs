@@ -50,7 +50,7 @@ fn main() {
         &mut state,
     )
     .unwrap();
-    let info = ctl.layout().information().start;
+    let info = ctl.layout().gain().start;
     let mut state2 = state.clone();
     state2[info] += 1e-3;
     let thetas = [theta0.clone(), Col::from_fn(3, |i| theta0[i] + 1e-3)];

@@ -242,7 +242,7 @@ impl DiscreteUpdate {
             next[i] = applied[k] + (state[i] - applied[k]) * (1.0 + decay);
         }
         // R_{k+1} = R_k + h Ṙ_k, and A = R_k + h WᵀW.
-        let info = l.information();
+        let info = l.gain();
         let r_k = &state[info.clone()];
         for ((r_next, &r), &r_rate) in next[info.clone()].iter_mut().zip(r_k).zip(&rate[info]) {
             *r_next = r + h * r_rate;

@@ -203,7 +203,7 @@ fn check_step<D: Dynamics, T: TaskMap, S: SubTask>(
             .llt(Side::Lower)
             .unwrap()
             .solve(est.filtered_regressor());
-        let info = MatRef::from_column_major_slice(&state[ctl.layout().information()], p, p);
+        let info = MatRef::from_column_major_slice(&state[ctl.layout().gain()], p, p);
         let update = info
             .llt(Side::Lower)
             .unwrap()

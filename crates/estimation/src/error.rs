@@ -75,6 +75,21 @@ pub enum EstimationError {
         /// Its smallest eigenvalue.
         lambda_min: f64,
     },
+    /// The covariance form's `Γ` has left the positive definite cone: an
+    /// explicit step of (48) can do that (the information form cannot), and
+    /// [`crate::Estimator::evaluate`] checks it at a bounded cost
+    /// ([`crate::COVARIANCE_CHECK_PERIOD`]); it is never repaired.
+    #[error(
+        "covariance Gamma of the state is not positive definite: lambda_min = {lambda_min:e} (an explicit step of eq. (48) left the cone; the information form cannot)"
+    )]
+    CovarianceNotPositiveDefinite {
+        /// Its smallest eigenvalue.
+        lambda_min: f64,
+    },
+    /// The square-root form's `S` of the state is numerically singular, so
+    /// `Γ = SSᵀ` is only semidefinite and `Γ⁻¹` of (C1) does not exist.
+    #[error("square-root gain S of the state is singular: Gamma = S S^T is not invertible")]
+    SquareRootSingular,
     /// `M̂ = M(θ; φ̂)` has no Cholesky factor, so `M̂⁻¹` in eq. (33) does not exist.
     #[error(
         "estimated inertia M(theta; phi_hat) is not positive definite: pivot {pivot} failed, lambda_min = {lambda_min:e}"

@@ -19,7 +19,8 @@ pub use settings::EstimatorSettings;
 use crate::EstimationError;
 use crate::filtered_regressor::{filter_state_rate, filtered_regressor, initial_filter_state};
 use crate::filtered_torque::filtered_torque_rate;
-use crate::least_squares::{Gain, information_is_frozen, information_rate, regressor_times_error};
+use crate::gain::Gain;
+use crate::least_squares::{gain_is_frozen, regressor_times_error};
 use crate::prediction_error::PredictionError;
 use crate::projection::{AdmissibleSet, positive};
 use faer::{Col, ColRef, Mat, MatMut, MatRef};
@@ -77,8 +78,9 @@ pub struct Estimator {
     raw_update: Col<f64>,
     phi_dot: Col<f64>,
     gamma_gradient: Col<f64>,
-    /// `Ṙ`, p×p column-major without padding (copied as one slice too).
-    r_dot: Vec<f64>,
+    /// `Ṙ`, `Γ̇` or `Ṡ` (by the gain's form), p×p column-major without
+    /// padding (copied as one slice too).
+    gain_rate: Vec<f64>,
     h: f64,
     projection_weight: f64,
     /// `θ`, `θ̇` and `φ̂` of the last evaluation, for [`Estimator::inertia_rate_z`].
@@ -126,11 +128,11 @@ impl Estimator {
             p_dot: vec![0.0; n * p],
             m_hat: Mat::zeros(n, n),
             prediction: PredictionError::new(n, p),
-            gain: Gain::new(p),
+            gain: Gain::new(n, p, settings.update.gain_form()),
             raw_update: Col::zeros(p),
             phi_dot: Col::zeros(p),
             gamma_gradient: Col::zeros(p),
-            r_dot: vec![0.0; p * p],
+            gain_rate: vec![0.0; p * p],
             h: f64::NAN,
             projection_weight: 0.0,
             point: EvaluationPoint::new(n, p),
@@ -140,7 +142,8 @@ impl Estimator {
     }
 
     /// Writes the state at `t0` into `out` (length [`StateLayout::dim`]):
-    /// `φ̂(t0) = φ̂0`, `R(t0) = Γ(t0)⁻¹` (Remark 3), `P(t0) = −Y_M(θ0, θ̇0)` (so
+    /// `φ̂(t0) = φ̂0`, the gain `R(t0) = Γ(t0)⁻¹` (Remark 3; or `Γ(t0)`, or
+    /// `S(t0)` with `S(t0)S(t0)ᵀ = Γ(t0)`, by [`Update::gain_form`](crate::Update::gain_form)), `P(t0) = −Y_M(θ0, θ̇0)` (so
     /// `Y_f(t0) = 0`, eq. 31 with ERRATA E2), `τ_f(t0) = 0` (eq. 32).
     /// `θ0`, `θ̇0`: n (rad, rad/s); `φ̂0`: p; `Γ0`: p×p symmetric positive definite.
     ///
@@ -173,9 +176,9 @@ impl Estimator {
         for (slot, i) in out[layout.parameters()].iter_mut().zip(0..p) {
             *slot = phi_hat0[i];
         }
-        self.gain.initial_information(
+        self.gain.initial_state(
             gamma0,
-            MatMut::from_column_major_slice_mut(&mut out[layout.information()], p, p),
+            MatMut::from_column_major_slice_mut(&mut out[layout.gain()], p, p),
         )?;
         initial_filter_state(
             self.y_m.as_ref(),
@@ -190,11 +193,13 @@ impl Estimator {
     /// `Y_M(θ,θ̇)`, `Y_N(θ,θ̇)`, `Y_Ṁ(θ,θ̇,θ̇)`; `Y_f = α(P + Y_M)` and
     /// `Ṗ = −Y_f − Y_Ṁ + Y_N` (eq. 31, ERRATA E2); `M̂ = M(θ;φ̂)` and its Cholesky
     /// factor; `z = M̂⁻¹(τ_f − Y_f φ̂)` (33) and `W = M̂⁻¹Y_f`; the raw update
-    /// `d = Γ Wᵀz` (46) with `Γ = R⁻¹`; `h(φ̂)`; the projected `φ̂̇` and
-    /// `Ṙ = (1 − c) WᵀW` (47; `0` for the gradient law).
+    /// `d = Γ Wᵀz` (46) with `Γ = R⁻¹` (or `Γ`, or `SSᵀ`); `h(φ̂)`; the
+    /// projected `φ̂̇` and the gain's rate scaled by `1 − c`, `Ṙ = (1 − c) WᵀW`
+    /// (47) or its covariance or square-root form (48) (`0` for the gradient
+    /// law; [`Estimator::gain_rate`]).
     ///
     /// # Errors
-    /// Wrong sizes or non-finite entries, model errors, `M̂` or `R` not positive
+    /// Wrong sizes or non-finite entries, model errors, `M̂` or the gain not positive
     /// definite, `φ̂` far outside `S`. After an error the accessors and
     /// [`Estimator::write_derivative`] refuse until the next successful call.
     pub fn evaluate<D: Dynamics>(
@@ -226,13 +231,13 @@ impl Estimator {
         model.inertia(ws, theta, s.phi, self.m_hat.as_mut())?;
         self.prediction
             .compute(self.m_hat.as_ref(), s.tau_f, self.y_f.as_ref(), s.phi)?;
-        self.gain.factor_information(s.information)?;
+        self.gain.prepare(s.gain)?;
         regressor_times_error(
             self.prediction.w(),
             self.prediction.z(),
             self.raw_update.as_mut(),
         )?;
-        self.gain.apply_gain(self.raw_update.as_mut())?;
+        self.gain.apply_gain(s.gain, self.raw_update.as_mut())?;
         self.phi_dot.copy_from(&self.raw_update);
         self.h = self.set.evaluate(s.phi)?;
         let gain = &mut self.gain;
@@ -240,18 +245,19 @@ impl Estimator {
             self.h,
             self.phi_dot.as_mut(),
             self.gamma_gradient.as_mut(),
-            |x| gain.apply_gain(x),
+            |x| gain.apply_gain(s.gain, x),
         )?;
         let weight = 1.0 - self.projection_weight;
-        information_rate(
+        self.gain.rate(
             self.settings.update,
+            s.gain,
             self.prediction.w(),
             weight,
-            MatMut::from_column_major_slice_mut(&mut self.r_dot, self.layout.p, self.layout.p),
+            MatMut::from_column_major_slice_mut(&mut self.gain_rate, self.layout.p, self.layout.p),
         )?;
-        if information_is_frozen(self.settings.update, weight) {
-            // R does not move: the next evaluation will likely see it again.
-            self.gain.keep_for_reuse(s.information);
+        if gain_is_frozen(self.settings.update, weight) {
+            // The gain does not move: the next evaluation will likely see it again.
+            self.gain.keep_for_reuse(s.gain);
         }
         self.point.keep(theta, dtheta, s.phi);
         self.evaluated = true;
@@ -259,7 +265,7 @@ impl Estimator {
     }
 
     /// Writes the time derivative of `state` into `dstate` (both of length
-    /// [`StateLayout::dim`]): `φ̂̇` and `Ṙ` (46)–(47) with the projection, `Ṗ`
+    /// [`StateLayout::dim`]): `φ̂̇` and the gain's rate (46)–(48) with the projection, `Ṗ`
     /// (31, ERRATA E2) from the last [`Estimator::evaluate`] (which must have
     /// been at this `state`), and `τ̇_f = −α τ_f + α τ` (32) from `state` and the
     /// applied torque `τ` (n, N·m), known only once the control law has used
@@ -287,7 +293,7 @@ impl Estimator {
         for (slot, i) in dstate[layout.parameters()].iter_mut().zip(0..layout.p) {
             *slot = self.phi_dot[i];
         }
-        dstate[layout.information()].copy_from_slice(&self.r_dot);
+        dstate[layout.gain()].copy_from_slice(&self.gain_rate);
         dstate[layout.filter()].copy_from_slice(&self.p_dot);
         filtered_torque_rate(
             self.settings.alpha,
@@ -310,7 +316,7 @@ impl Estimator {
         Ok(())
     }
 
-    /// The state layout (offsets of `φ̂`, `R`, `P`, `τ_f`).
+    /// The state layout (offsets of `φ̂`, the gain, `P`, `τ_f`).
     pub fn layout(&self) -> StateLayout {
         self.layout
     }

@@ -18,14 +18,15 @@
 //! documented where it happens:
 //! - the regressor filter is the α-consistent form of ERRATA E2
 //!   ([`Estimator`]), not Appendix B's;
-//! - the state holds the information matrix `R = Γ⁻¹` integrated with (47),
-//!   not `Γ` with (48) ([`Update`]);
+//! - by default the state holds the information matrix `R = Γ⁻¹`
+//!   integrated with (47), not `Γ` with (48); the covariance form (48) and a
+//!   square-root form `Γ = SSᵀ` are choices beside it ([`Update`]);
 //! - the update is projected onto an admissible set built from the model's
 //!   inertia certificate, which keeps `M̂` positive definite (Remark 4,
 //!   ERRATA E3, E6; [`AdmissibleSet`]); the paper's `φ̂(t0) = 0` is outside it
 //!   and rejected ([`AdmissibleSet`]).
 //!
-//! [`Estimator`] assembles it all on one flat state `[φ̂, R, P, τ_f]`
+//! [`Estimator`] assembles it all on one flat state `[φ̂, R, P, τ_f]` (`Γ` or `S` in place of `R` in the other forms)
 //! ([`StateLayout`]) for an integrator; it allocates only at construction.
 //! It factors `R` whenever `R` has changed, and reuses the factor while `R`
 //! keeps its bits (`Ṙ = 0`: the gradient law, or φ̂ on the admissible set's
@@ -69,6 +70,7 @@ mod error;
 mod estimator;
 mod filtered_regressor;
 mod filtered_torque;
+mod gain;
 mod least_squares;
 mod prediction_error;
 mod projection;
@@ -77,7 +79,7 @@ mod symmetric_eigen;
 
 pub use error::EstimationError;
 pub use estimator::{Estimator, EstimatorSettings, StateLayout};
-pub use least_squares::Update;
+pub use least_squares::{COVARIANCE_CHECK_PERIOD, GainForm, Update};
 pub use projection::AdmissibleSet;
 
 /// faer, whose matrix views the estimator takes and writes: a downstream

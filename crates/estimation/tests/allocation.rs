@@ -1,4 +1,5 @@
-//! `evaluate` and `write_derivative` allocate nothing after construction.
+//! `evaluate` and `write_derivative` allocate nothing after construction, in
+//! every form of the gain (`Update`).
 
 mod common;
 
@@ -7,8 +8,19 @@ use faer::{Col, ColRef, Mat};
 use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings, Update};
 use selfmotion_model::{Dynamics, PaperArm, PlanarArm, PlanarLink, Plane};
 
-/// Runs one evaluation under the allocation counter; `sign` flips the torque
-/// filter's offset (to steer the raw update). Returns whether the projection acted.
+/// The update laws and gain forms, each of which must allocate nothing.
+const UPDATES: [Update; 4] = [
+    Update::LeastSquares,
+    Update::LeastSquaresCovariance,
+    Update::LeastSquaresSquareRoot,
+    Update::Gradient,
+];
+
+/// Runs, for every law of [`UPDATES`], evaluations under the allocation
+/// counter (more than one covariance check period, so that the covariance
+/// form's periodic factorization runs inside); `sign` flips the torque
+/// filter's offset (to steer the raw update). Returns whether the projection
+/// acted.
 fn assert_no_allocation<D: Dynamics>(
     model: &D,
     set: AdmissibleSet,
@@ -16,17 +28,31 @@ fn assert_no_allocation<D: Dynamics>(
     move_to: Option<Col<f64>>,
     sign: f64,
 ) -> bool {
+    let mut active = false;
+    for update in UPDATES {
+        active |= assert_no_allocation_with(
+            update,
+            model,
+            set.clone(),
+            phi_hat.clone(),
+            move_to.clone(),
+            sign,
+        );
+    }
+    active
+}
+
+/// [`assert_no_allocation`] for one law.
+fn assert_no_allocation_with<D: Dynamics>(
+    update: Update,
+    model: &D,
+    set: AdmissibleSet,
+    phi_hat: Col<f64>,
+    move_to: Option<Col<f64>>,
+    sign: f64,
+) -> bool {
     let (n, p) = (model.dof(), model.num_parameters());
-    let mut est = Estimator::new(
-        n,
-        p,
-        EstimatorSettings {
-            alpha: 2.0,
-            update: Update::LeastSquares,
-        },
-        set,
-    )
-    .unwrap();
+    let mut est = Estimator::new(n, p, EstimatorSettings { alpha: 2.0, update }, set).unwrap();
     let mut ws = model.workspace();
     let theta = Col::from_fn(n, |i| 0.3 + 0.2 * i as f64);
     let dtheta = Col::from_fn(n, |i| 0.5 - 0.15 * i as f64);
@@ -56,19 +82,21 @@ fn assert_no_allocation<D: Dynamics>(
     let mut dstate = vec![0.0; state.len()];
     let mut rhs = Mat::<f64>::zeros(n, 2);
     let info = allocation_counter::measure(|| {
-        est.evaluate(
-            model,
-            &mut ws,
-            theta.as_ref(),
-            ColRef::from(dtheta.as_ref()),
-            &state,
-        )
-        .unwrap();
-        est.write_derivative(tau.as_ref(), &state, &mut dstate)
+        for _ in 0..=selfmotion_estimation::COVARIANCE_CHECK_PERIOD {
+            est.evaluate(
+                model,
+                &mut ws,
+                theta.as_ref(),
+                ColRef::from(dtheta.as_ref()),
+                &state,
+            )
             .unwrap();
-        est.solve_inertia_in_place(rhs.as_mut()).unwrap();
+            est.write_derivative(tau.as_ref(), &state, &mut dstate)
+                .unwrap();
+            est.solve_inertia_in_place(rhs.as_mut()).unwrap();
+        }
     });
-    assert_eq!(info.count_total, 0, "allocations: {info:?}");
+    assert_eq!(info.count_total, 0, "{update:?}: allocations: {info:?}");
     est.projection_active()
 }
 

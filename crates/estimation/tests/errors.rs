@@ -156,7 +156,7 @@ fn evaluation_errors() {
     );
     // A corrupted information matrix.
     state.copy_from_slice(&saved);
-    let r0 = est.layout().information().start;
+    let r0 = est.layout().gain().start;
     state[r0] = -1.0;
     assert!(matches!(
         est.evaluate(&PaperArm, &mut ws, q, q, &state),

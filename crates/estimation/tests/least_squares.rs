@@ -11,7 +11,7 @@ use selfmotion_estimation::Update;
 use selfmotion_model::{Dynamics, PaperArm};
 
 fn information(est: &selfmotion_estimation::Estimator, state: &[f64]) -> Mat<f64> {
-    MatRef::from_column_major_slice(&state[est.layout().information()], 9, 9).to_owned()
+    MatRef::from_column_major_slice(&state[est.layout().gain()], 9, 9).to_owned()
 }
 
 proptest! {
@@ -44,10 +44,11 @@ proptest! {
         prop_assert!(err < 1e-8, "phi_dot: {err:e}");
         prop_assert_eq!(est.raw_update().to_owned(), est.parameter_rate().to_owned());
 
-        let r_dot = est.information_rate().to_owned();
-        match update {
-            Update::LeastSquares => prop_assert!(rel(r_dot.as_ref(), (w.transpose() * &w).as_ref()) < 1e-13),
-            Update::Gradient => prop_assert_eq!(r_dot.norm_max(), 0.0),
+        let r_dot = est.gain_rate().to_owned();
+        if gradient {
+            prop_assert_eq!(r_dot.norm_max(), 0.0);
+        } else {
+            prop_assert!(rel(r_dot.as_ref(), (w.transpose() * &w).as_ref()) < 1e-13);
         }
         for j in 0..p { for i in 0..p { prop_assert_eq!(r_dot[(i, j)], r_dot[(j, i)]); } }
 
@@ -58,7 +59,7 @@ proptest! {
         let layout = est.layout();
         let phi_dot_flat = ColRef::from_slice(&dstate[layout.parameters()]);
         prop_assert_eq!(phi_dot_flat.to_owned(), est.parameter_rate().to_owned());
-        prop_assert_eq!(MatRef::from_column_major_slice(&dstate[layout.information()], p, p).to_owned(), r_dot);
+        prop_assert_eq!(MatRef::from_column_major_slice(&dstate[layout.gain()], p, p).to_owned(), r_dot);
         prop_assert_eq!(MatRef::from_column_major_slice(&dstate[layout.filter()], 3, p).to_owned(), est.filter_state_rate().to_owned());
         for i in 0..3 {
             let tau_f = state[layout.filtered_torque().start + i];
@@ -103,7 +104,7 @@ fn lyapunov_rate_is_minus_half_z_squared_when_a3_holds() {
     assert!(!est.projection_active());
     let tilde = &phi - &phi_hat;
     let r = information(&est, &state);
-    let v1_rate = 0.5 * (tilde.transpose() * est.information_rate() * &tilde)
+    let v1_rate = 0.5 * (tilde.transpose() * est.gain_rate() * &tilde)
         - tilde.transpose() * &r * est.parameter_rate();
     let z = est.prediction_error();
     let half_zz = 0.5 * z.squared_norm_l2();
@@ -156,7 +157,7 @@ fn information_rate_of_a_large_model_is_the_symmetric_gram_matrix() {
         .unwrap();
     assert!(!est.projection_active());
     let w = est.weighted_regressor().to_owned();
-    let r_dot = est.information_rate().to_owned();
+    let r_dot = est.gain_rate().to_owned();
     let expected = w.transpose() * &w;
     assert!(expected.norm_max() > 0.0);
     assert!(rel(r_dot.as_ref(), expected.as_ref()) < 1e-13);
@@ -203,7 +204,7 @@ proptest! {
             }
         }
         let mut changed = state.clone();
-        changed[est.layout().information().start + entry * 10] *= 1.0 + 1e-9;
+        changed[est.layout().gain().start + entry * 10] *= 1.0 + 1e-9;
         let (th, dth) = (ColRef::from_slice(&theta), ColRef::from_slice(&dtheta));
         let fresh = |state: &[f64], th: ColRef<'_, f64>| {
             let mut other = paper_estimator(1.0, update);

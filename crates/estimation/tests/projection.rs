@@ -130,7 +130,7 @@ proptest! {
         let grad = set.gradient().to_owned();
         let d = est.raw_update().to_owned();
         let rate = est.parameter_rate().to_owned();
-        let r = MatRef::from_column_major_slice(&state[est.layout().information()], 9, 9).to_owned();
+        let r = MatRef::from_column_major_slice(&state[est.layout().gain()], 9, 9).to_owned();
         let w = est.weighted_regressor().to_owned();
         let outward = (grad.transpose() * &d) < 0.0;
         let c = set.boundary_weight(h);
@@ -154,7 +154,7 @@ proptest! {
         }
         let weight = 1.0 - est.projection_weight();
         let expected_r_dot = w.transpose() * &w * faer::Scale(weight);
-        prop_assert!(rel(est.information_rate(), expected_r_dot.as_ref()) < 1e-13);
+        prop_assert!(rel(est.gain_rate(), expected_r_dot.as_ref()) < 1e-13);
 
         // Lyapunov correction at a random true φ in {h ≥ ε}.
         let candidate = perturbed(&mut set, &truth);

@@ -3,27 +3,54 @@
 
 use super::Estimator;
 use crate::EstimationError;
-use faer::ColRef;
+use crate::GainForm;
+use faer::linalg::solvers::Solve;
+use faer::{Col, ColRef, MatRef, Side};
 use selfmotion_linalg::check::check_col;
 
 impl Estimator {
-    /// Lyapunov function (C1): `V₁ = ½ φ̃ᵀ R φ̃` with `φ̃ = φ − φ̂` (24), `R = Γ⁻¹`
-    /// from `state`, and the true parameters `φ` (p); a diagnostic for (C3).
+    /// Lyapunov function (C1): `V₁ = ½ φ̃ᵀ Γ⁻¹ φ̃` with `φ̃ = φ − φ̂` (24), the
+    /// gain from `state` and the true parameters `φ` (p); a diagnostic for
+    /// (C3). Information form: `½ φ̃ᵀ R φ̃`, no allocation. Covariance form:
+    /// through a Cholesky factor of `Γ`; square-root form: `½ |S⁻¹ φ̃|²`
+    /// through an LU factor of `S`; these two allocate their factor (a
+    /// diagnostic, not part of a controller step).
     ///
     /// # Errors
-    /// Wrong sizes or non-finite entries.
+    /// Wrong sizes or non-finite entries; a covariance `Γ` that is not
+    /// positive definite or a singular `S`.
     pub fn v1(&self, state: &[f64], phi_true: ColRef<'_, f64>) -> Result<f64, EstimationError> {
         let s = self.layout.split(state)?;
         check_col("phi_true", phi_true, self.layout.p)?;
         let p = self.layout.p;
-        let mut sum = 0.0;
-        for j in 0..p {
-            let ej = phi_true[j] - s.phi[j];
-            for i in 0..p {
-                sum += (phi_true[i] - s.phi[i]) * s.information[(i, j)] * ej;
+        let tilde = Col::from_fn(p, |i| phi_true[i] - s.phi[i]);
+        match self.settings.update.gain_form() {
+            GainForm::Information => {
+                let mut sum = 0.0;
+                for j in 0..p {
+                    for i in 0..p {
+                        sum += tilde[i] * s.gain[(i, j)] * tilde[j];
+                    }
+                }
+                Ok(0.5 * sum)
+            }
+            GainForm::Covariance => {
+                let factor = s.gain.llt(Side::Lower).map_err(|_| {
+                    EstimationError::CovarianceNotPositiveDefinite {
+                        lambda_min: smallest_eigenvalue(s.gain),
+                    }
+                })?;
+                let solved = factor.solve(&tilde);
+                Ok(0.5 * (tilde.transpose() * &solved))
+            }
+            GainForm::SquareRoot => {
+                let solved = s.gain.partial_piv_lu().solve(&tilde);
+                if !solved.is_all_finite() {
+                    return Err(EstimationError::SquareRootSingular);
+                }
+                Ok(0.5 * solved.squared_norm_l2())
             }
         }
-        Ok(0.5 * sum)
     }
 
     /// Filter identity residual (A3): `‖τ_f − Y_f φ‖₂` (N·m) with `τ_f` from
@@ -50,4 +77,13 @@ impl Estimator {
         }
         Ok(sum.sqrt())
     }
+}
+
+/// The smallest eigenvalue of the symmetric `a`, to name how far from
+/// definite a refused matrix is (`NaN` if the decomposition fails).
+fn smallest_eigenvalue(a: MatRef<'_, f64>) -> f64 {
+    a.self_adjoint_eigenvalues(Side::Lower)
+        .ok()
+        .and_then(|values| values.into_iter().reduce(f64::min))
+        .unwrap_or(f64::NAN)
 }

@@ -60,9 +60,12 @@ impl Estimator {
         self.phi_dot.as_ref()
     }
 
-    /// Information rate `Ṙ = d/dt Γ⁻¹` (p×p, symmetric): eq. (47) scaled by the projection.
-    pub fn information_rate(&self) -> MatRef<'_, f64> {
-        MatRef::from_column_major_slice(&self.r_dot, self.layout.p, self.layout.p)
+    /// The gain's rate (p×p), scaled by the projection as the state's
+    /// [`GainForm`](crate::GainForm) asks: the information rate
+    /// `Ṙ = d/dt Γ⁻¹` of eq. (47) (symmetric), `Γ̇` of eq. (48) (symmetric)
+    /// or `Ṡ` (square-root form; [`Update`](crate::Update)).
+    pub fn gain_rate(&self) -> MatRef<'_, f64> {
+        MatRef::from_column_major_slice(&self.gain_rate, self.layout.p, self.layout.p)
     }
 
     /// Constraint value `h(φ̂) = (Σ_k tr B_k(φ̂)⁻¹)⁻¹ − μ` of the last evaluation

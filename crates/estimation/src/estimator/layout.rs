@@ -7,7 +7,7 @@ use faer::{ColRef, MatRef};
 use selfmotion_linalg::check::check_col;
 
 /// Positions of the estimator's state in its flat slice, for `n` joints and
-/// `p` parameters: `[φ̂ (p), R = Γ⁻¹ (p×p, column-major), P (n×p,
+/// `p` parameters: `[φ̂ (p), gain (p×p, column-major: R = Γ⁻¹, Γ or S), P (n×p,
 /// column-major), τ_f (n)]`, `p + p² + np + n` numbers in all.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StateLayout {
@@ -26,15 +26,19 @@ impl StateLayout {
         0..self.p
     }
 
-    /// `R = Γ⁻¹`, the information matrix of eq. (47) (p×p, column-major, symmetric).
-    pub fn information(&self) -> Range<usize> {
+    /// The gain's state (p×p, column-major), by the update's
+    /// [`GainForm`](crate::GainForm): the information matrix `R = Γ⁻¹` of
+    /// eq. (47) (symmetric; least squares in information form and the
+    /// gradient law), `Γ` of eq. (48) (symmetric; covariance form), or `S`
+    /// with `Γ = SSᵀ` (square-root form).
+    pub fn gain(&self) -> Range<usize> {
         let start = self.parameters().end;
         start..start + self.p * self.p
     }
 
     /// `P`, the filtered-regressor state of eq. (31) per ERRATA E2 (n×p, column-major).
     pub fn filter(&self) -> Range<usize> {
-        let start = self.information().end;
+        let start = self.gain().end;
         start..start + self.n * self.p
     }
 
@@ -55,11 +59,7 @@ impl StateLayout {
         check_col("estimator state", ColRef::from_slice(state), self.dim())?;
         Ok(StateParts {
             phi: ColRef::from_slice(&state[self.parameters()]),
-            information: MatRef::from_column_major_slice(
-                &state[self.information()],
-                self.p,
-                self.p,
-            ),
+            gain: MatRef::from_column_major_slice(&state[self.gain()], self.p, self.p),
             filter: MatRef::from_column_major_slice(&state[self.filter()], self.n, self.p),
             tau_f: ColRef::from_slice(&state[self.filtered_torque()]),
         })
@@ -70,8 +70,8 @@ impl StateLayout {
 pub(super) struct StateParts<'a> {
     /// `φ̂` (p).
     pub(super) phi: ColRef<'a, f64>,
-    /// `R = Γ⁻¹` (p×p).
-    pub(super) information: MatRef<'a, f64>,
+    /// The gain's state: `R = Γ⁻¹`, `Γ` or `S` (p×p).
+    pub(super) gain: MatRef<'a, f64>,
     /// `P` (n×p).
     pub(super) filter: MatRef<'a, f64>,
     /// `τ_f` (n).
