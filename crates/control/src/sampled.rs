@@ -6,6 +6,7 @@
 use crate::discrete_update::{DiscreteUpdate, PeriodStart};
 use crate::{ControlError, Controller, Diagnostics, Reference, SubTask};
 use faer::{Col, ColRef, MatRef};
+use selfmotion_estimation::{GainForm, Update};
 use selfmotion_kinematics::TaskMap;
 use selfmotion_linalg::check::{check_col, check_shape};
 use selfmotion_model::Dynamics;
@@ -41,6 +42,16 @@ pub enum SampledError {
     UpdateNotPositiveDefinite {
         /// The Cholesky pivot that failed.
         pivot: usize,
+    },
+    /// The controller's estimator keeps its gain in another form than the
+    /// information form `R = Γ⁻¹`, which the period's update is written in
+    /// (`selfmotion_control::discrete_update`).
+    #[error(
+        "the sampled-data update integrates the gain in information form (Update::LeastSquares or Update::Gradient), not {update:?}"
+    )]
+    UnsupportedGainForm {
+        /// The estimator's update law.
+        update: Update,
     },
     /// The controller state after the period is not finite.
     #[error("controller state entry {index} is not finite after the period ({value})")]
@@ -133,7 +144,7 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> SampledController<D, T, S> {
     ///
     /// # Errors
     /// As [`Controller::initial_state`]: bad sizes, `Γ0` not SPD, `φ̂0`
-    /// outside the admissible set.
+    /// outside the admissible set; [`SampledError::UnsupportedGainForm`].
     pub fn new(
         mut controller: Controller<D, T, S>,
         theta0: ColRef<'_, f64>,
@@ -151,11 +162,17 @@ impl<D: Dynamics, T: TaskMap, S: SubTask> SampledController<D, T, S> {
     /// [`Controller::initial_state`] or kept from an earlier run.
     ///
     /// # Errors
-    /// A state of the wrong length or with non-finite entries.
+    /// A state of the wrong length or with non-finite entries;
+    /// [`SampledError::UnsupportedGainForm`] for an estimator whose gain is
+    /// not in information form.
     pub fn from_state(
         controller: Controller<D, T, S>,
         state: &[f64],
     ) -> Result<Self, SampledError> {
+        let update = controller.estimator().settings().update;
+        if update.gain_form() != GainForm::Information {
+            return Err(SampledError::UnsupportedGainForm { update });
+        }
         let layout = controller.layout();
         check_shape("controller state", state.len(), 1, layout.dim(), 1)
             .map_err(ControlError::from)?;

@@ -308,3 +308,38 @@ fn the_estimate_step_is_stable_at_any_period() {
         );
     }
 }
+
+/// The period's update is written in information form: a controller whose
+/// estimator keeps `Γ` or `S` is refused, naming its law.
+#[test]
+fn the_sampled_controller_refuses_other_gain_forms() {
+    use controller_support::{admissible_set, paper_limits};
+    use selfmotion_control::{Controller, EstimatorChoice};
+    use selfmotion_estimation::Update;
+    use selfmotion_kinematics::PlanarTask;
+    for update in [
+        Update::LeastSquaresCovariance,
+        Update::LeastSquaresSquareRoot,
+    ] {
+        let controller = Controller::new(
+            PaperArm,
+            PlanarTaskMap::new(&PaperArm::LINK_LENGTHS, PlanarTask::Position).unwrap(),
+            paper_limits(),
+            Gains::paper(),
+            admissible_set(PaperArm.inertia_certificate()),
+            EstimatorChoice { update },
+        )
+        .unwrap();
+        let refused = SampledController::new(
+            controller,
+            col(&THETA).as_ref(),
+            col(&DTHETA).as_ref(),
+            paper_phi().as_ref(),
+            Mat::<f64>::identity(9, 9).as_ref(),
+        );
+        assert!(
+            matches!(refused, Err(SampledError::UnsupportedGainForm { update: u }) if u == update),
+            "{update:?}"
+        );
+    }
+}
