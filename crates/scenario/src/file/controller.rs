@@ -6,8 +6,15 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum UpdateLaw {
-    /// Least squares, eqs. (46)–(47).
+    /// Least squares, eqs. (46)–(47), the gain in information form `R = Γ⁻¹`.
     LeastSquares,
+    /// Least squares, eqs. (46), (48), the gain in covariance form `Γ`
+    /// (continuous-time plants only: the sampled-data update is written in
+    /// information form).
+    LeastSquaresCovariance,
+    /// Least squares, eqs. (46), (48), the gain in square-root form
+    /// `Γ = SSᵀ` (continuous-time plants only).
+    LeastSquaresSquareRoot,
     /// The gradient law with the constant gain `Γ = Γ(t0)`.
     Gradient,
 }
@@ -16,7 +23,10 @@ pub enum UpdateLaw {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Estimator {
-    /// `"least_squares"` (default) or `"gradient"`.
+    /// `"least_squares"` (default; the gain in information form),
+    /// `"least_squares_covariance"`, `"least_squares_square_root"` (the same
+    /// law, the gain integrated as `Γ` or `S` with `Γ = SSᵀ`; continuous-time
+    /// plants only) or `"gradient"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub update: Option<UpdateLaw>,
     /// `Γ(t0) = gamma0 · I_p`, > 0; default 1 (the paper).

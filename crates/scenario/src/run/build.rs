@@ -39,9 +39,11 @@ impl Resolved {
             .estimator
             .clone()
             .unwrap_or_default();
-        match estimator.update {
-            Some(UpdateLaw::Gradient) => Update::Gradient,
-            _ => Update::LeastSquares,
+        match estimator.update.unwrap_or(UpdateLaw::LeastSquares) {
+            UpdateLaw::LeastSquares => Update::LeastSquares,
+            UpdateLaw::LeastSquaresCovariance => Update::LeastSquaresCovariance,
+            UpdateLaw::LeastSquaresSquareRoot => Update::LeastSquaresSquareRoot,
+            UpdateLaw::Gradient => Update::Gradient,
         }
     }
 

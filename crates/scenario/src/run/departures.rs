@@ -115,13 +115,20 @@ impl Resolved {
             )),
             Subtask::JointLimits => {}
         }
-        if estimator.update == Some(UpdateLaw::Gradient) {
-            rows.push(row(
+        match estimator.update {
+            Some(UpdateLaw::Gradient) => rows.push(row(
                 "update law, eqs. (46)–(48)",
                 "least squares",
                 "gradient, Γ constant",
                 "the scenario's choice",
-            ));
+            )),
+            Some(UpdateLaw::LeastSquaresSquareRoot) => rows.push(row(
+                "gain of the update, eq. (48)",
+                "Γ integrated",
+                "S integrated, Γ = SSᵀ (positive semidefinite by construction)",
+                "the scenario's choice",
+            )),
+            _ => {}
         }
         match s.plant.kind.unwrap_or_default() {
             PlantKind::Model => {}
