@@ -55,7 +55,7 @@ fn bench_step<D: Dynamics, T: TaskMap, S: SubTask>(
     let ddx_d = Col::from_fn(m, |i| -0.005 * i as f64);
     let mut dstate = vec![0.0; state.len()];
     let mut thetas = common::Alternating::new(theta.as_ref());
-    let mut states = state::AlternatingState::new(&state, ctl.layout().information().start);
+    let mut states = state::AlternatingState::new(&state, ctl.layout().gain().start);
     let mut group = c.benchmark_group(name);
     group.bench_function("Controller::step", |b| {
         b.iter(|| {

@@ -1,5 +1,6 @@
 //! Estimation-layer hot path: one `Estimator::evaluate` + `write_derivative`
-//! (eqs. 31–34, 46–47 with the projection) for the paper's arm (p = 9), a
+//! (eqs. 31–34, 46–48 with the projection; the gain in each of its three
+//! forms) for the paper's arm (p = 9), a
 //! 7-link horizontal planar arm (p = 20), and the same arm padded to the
 //! parameter count of a 7-DOF spatial chain (p = 77) with a certificate of the
 //! chain's shape (seven 4×4 blocks on a few parameters each, plus the arm's).
@@ -11,7 +12,7 @@ mod state;
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::reborrow::ReborrowMut;
 use faer::{Col, ColMut, ColRef, Mat, MatMut};
-use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings};
+use selfmotion_estimation::{AdmissibleSet, Estimator, EstimatorSettings, Update};
 use selfmotion_model::{
     Dynamics, InertiaCertificate, ModelError, PaperArm, PlanarArm, PlanarLink, Plane,
 };
@@ -190,6 +191,9 @@ impl Dynamics for Padded {
     }
 }
 
+/// One evaluation and derivative of the estimator on `model`, with the
+/// least-squares gain in each of its three forms (the information form under
+/// the plain `name`, the others as `name/covariance`, `name/square_root`).
 fn bench_estimator<D: Dynamics>(
     c: &mut Criterion,
     name: &str,
@@ -197,9 +201,31 @@ fn bench_estimator<D: Dynamics>(
     phi: &Col<f64>,
     certificate: InertiaCertificate,
 ) {
+    for (form, update) in [
+        ("", Update::LeastSquares),
+        ("/covariance", Update::LeastSquaresCovariance),
+        ("/square_root", Update::LeastSquaresSquareRoot),
+    ] {
+        bench_form(c, &format!("{name}{form}"), model, phi, certificate.clone(), update);
+    }
+}
+
+/// [`bench_estimator`] for one law.
+fn bench_form<D: Dynamics>(
+    c: &mut Criterion,
+    name: &str,
+    model: &D,
+    phi: &Col<f64>,
+    certificate: InertiaCertificate,
+    update: Update,
+) {
     let (n, p) = (model.dof(), model.num_parameters());
     let set = AdmissibleSet::new(certificate, 1e-4, 1e-4).expect("valid set");
-    let mut est = Estimator::new(n, p, EstimatorSettings::default(), set).expect("valid estimator");
+    let settings = EstimatorSettings {
+        update,
+        ..EstimatorSettings::default()
+    };
+    let mut est = Estimator::new(n, p, settings, set).expect("valid estimator");
     let mut ws = model.workspace();
     let th = Col::<f64>::from_fn(n, |i| 0.3 + 0.4 * i as f64);
     let dth = Col::<f64>::from_fn(n, |i| 0.5 - 0.2 * i as f64);
@@ -223,7 +249,7 @@ fn bench_estimator<D: Dynamics>(
     let tau = Col::<f64>::from_fn(n, |i| 0.2 * i as f64);
     let mut dstate = vec![0.0; state.len()];
     let mut thetas = common::Alternating::new(th.as_ref());
-    let mut states = state::AlternatingState::new(&state, est.layout().information().start);
+    let mut states = state::AlternatingState::new(&state, est.layout().gain().start);
     c.bench_function(&format!("{name}/evaluate+write_derivative"), |b| {
         b.iter(|| {
             let state = states.next();

@@ -27,6 +27,20 @@ fn panda(c: &mut Criterion) {
     let n = limits.len();
     let theta = Col::<f64>::from_fn(n, |i| 0.5 * (limits[i][0] + limits[i][1]) + 0.1);
     let dtheta = Col::<f64>::from_fn(n, |i| 0.3 - 0.08 * i as f64);
+    let mut g = c.benchmark_group("panda n=7 p=77");
+    // The least-squares gain in its three forms (information (47),
+    // covariance (48), square root), the state's gain nudged every call so
+    // that no factor is reused.
+    for (form, update) in [
+        ("covariance", Update::LeastSquaresCovariance),
+        ("square root", Update::LeastSquaresSquareRoot),
+    ] {
+        let mut step = ChainStep::new(&chain, theta.as_ref(), dtheta.as_ref(), update, 1.0);
+        g.bench_function(
+            format!("Controller::step (m = 3, joint limits, {form})"),
+            |b| b.iter(|| step.step()),
+        );
+    }
     let mut step = ChainStep::new(
         &chain,
         theta.as_ref(),
@@ -34,7 +48,6 @@ fn panda(c: &mut Criterion) {
         Update::LeastSquares,
         1.0,
     );
-    let mut g = c.benchmark_group("panda n=7 p=77");
     g.bench_function("Controller::step (m = 3, joint limits)", |b| {
         b.iter(|| step.step())
     });

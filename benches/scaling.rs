@@ -95,6 +95,8 @@ fn scaling(c: &mut Criterion) {
         }
         for (name, update) in [
             ("step_least_squares", Update::LeastSquares),
+            ("step_covariance", Update::LeastSquaresCovariance),
+            ("step_square_root", Update::LeastSquaresSquareRoot),
             ("step_gradient", Update::Gradient),
         ] {
             let mut step = ChainStep::new(&chain, theta.as_ref(), dth, update, GAMMA0);

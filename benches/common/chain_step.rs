@@ -90,11 +90,11 @@ impl ChainStep {
             )
             .unwrap();
         let states = match update {
-            Update::LeastSquares => Some(AlternatingState::new(
-                &state,
-                controller.layout().information().start,
-            )),
             Update::Gradient => None,
+            _ => Some(AlternatingState::new(
+                &state,
+                controller.layout().gain().start,
+            )),
         };
         Self {
             thetas: Alternating::new(theta),
@@ -115,7 +115,7 @@ impl ChainStep {
     }
 
     /// The inputs of the next step: `θ` (the other one than last time), `θ̇`
-    /// and the state (under least squares, the other `R` than last time).
+    /// and the state (under least squares, the other gain state than last time).
     pub fn inputs(&mut self) -> (ColRef<'_, f64>, ColRef<'_, f64>, &[f64]) {
         let state = next_state(&mut self.states, &self.state);
         (self.thetas.next(), self.dtheta.as_ref(), state)

@@ -13,10 +13,11 @@ pub struct AlternatingState {
 
 impl AlternatingState {
     /// Alternates between `state` and `state` with the entry at
-    /// `information_start` (the first of `R`) scaled by `1 + 1e-12`.
-    pub fn new(state: &[f64], information_start: usize) -> Self {
+    /// `gain_start` (the first of the gain's state: `R`, `Γ` or `S`) scaled
+    /// by `1 + 1e-12`.
+    pub fn new(state: &[f64], gain_start: usize) -> Self {
         let mut nudged = state.to_vec();
-        nudged[information_start] *= 1.0 + 1e-12;
+        nudged[gain_start] *= 1.0 + 1e-12;
         Self {
             values: [state.to_vec(), nudged],
             next: 0,

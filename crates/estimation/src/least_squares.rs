@@ -37,11 +37,29 @@ use selfmotion_linalg::dense;
 /// whatever `R` the integrator's stage holds). The covariance form needs no
 /// factorization, but its rate is quadratic in `Γ` and its explicit steps can
 /// leave the SPD cone; the square-root form cannot lose semidefiniteness but
-/// costs a third product. Which is fastest depends on `p`
-/// (`benches/estimation.rs`, measured figures in the estimation crate's
-/// docs): the information form at the paper's p = 9 and the Panda's p = 77
-/// (whose demo spends most evaluations with `R` frozen on the admissible
-/// set's boundary, where its factor is reused).
+/// costs a third product.
+///
+/// **Measured** (criterion medians, 2026-12-17, on the 2-core VM while
+/// another build ran, so absolute figures are about twice the quiet ones;
+/// information / covariance / square root):
+///
+/// | | information | covariance | square root |
+/// |---|---|---|---|
+/// | one evaluation, paper arm, p = 9 (`benches/estimation.rs`) | 5.5 µs | 2.8 µs | 2.4 µs |
+/// | one evaluation, 7-link planar arm padded to p = 77 | 53.9 µs | 32.1 µs | 46.0 µs |
+/// | Panda `Controller::step`, p = 77 (`benches/panda.rs`) | 83 µs | 58 µs | 66 µs |
+/// | paper arm, 100 s closed loop from 0.9φ (`benches/closed_loop.rs`, `gain_forms`) | 0.88 s | 1.19 s | 0.93 s |
+///
+/// The benchmarks of one evaluation nudge the gain every call, so the
+/// information form factors `R` every time; the 100 s runs (77.0k–77.5k
+/// evaluations each, the same to 0.6 %) let it reuse its factor where φ̂
+/// sits on the admissible set's boundary, and their intervals overlap.
+/// **The default stays the information form**: the only one whose
+/// definiteness holds by construction *and* is checked at every evaluation,
+/// and the one the sampled-data controller's period update is written in.
+/// Making the default depend on `p` (the square-root form is the fastest
+/// form with a guarantee at both sizes above) would change every shipped
+/// chain result and waits for quiet measurements.
 ///
 /// The sampled-data controller's discrete update is written in information
 /// form (`selfmotion_control::SampledController` refuses the other two).

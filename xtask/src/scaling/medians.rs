@@ -24,13 +24,27 @@ const fn what(id: &'static str, label: &'static str, redundant_only: bool) -> Wh
 }
 
 /// Every curve, in the report's order.
-pub const WHAT: [What; 7] = [
+pub const WHAT: [What; 9] = [
     what("rnea", "RNEA τ", false),
     what("regressor", "regressor Y (n × 11n)", false),
     what("inertia", "M (CRBA)", false),
     what("jacobian", "J, tool position (3 × n)", false),
     what("jacobian_rate", "dJ/dt", false),
-    what("step_least_squares", "step, least squares", true),
+    what(
+        "step_least_squares",
+        "step, least squares (information form)",
+        true,
+    ),
+    what(
+        "step_covariance",
+        "step, least squares (covariance form)",
+        true,
+    ),
+    what(
+        "step_square_root",
+        "step, least squares (square-root form)",
+        true,
+    ),
     what("step_gradient", "step, gradient law", true),
 ];
 
