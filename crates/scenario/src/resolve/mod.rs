@@ -8,7 +8,7 @@ mod run;
 mod trajectory;
 
 use crate::error::{ScenarioFileError, invalid, syntax};
-use crate::file::{Scenario, Task};
+use crate::file::{PlantKind, Scenario, Task, UpdateLaw};
 use selfmotion_control::Gains;
 use std::path::{Path, PathBuf};
 
@@ -75,6 +75,21 @@ impl Scenario {
         let (controller, gains) =
             controller::resolve_controller(file, &s.controller, s.robot.kind, n)?;
         let run = run::resolve_run(&s.run, &s.plant, file)?;
+        let sampled = s.plant.kind.unwrap_or_default() != PlantKind::Model;
+        let continuous_only = match controller.estimator.as_ref().and_then(|e| e.update) {
+            Some(UpdateLaw::LeastSquaresCovariance) => Some("least_squares_covariance"),
+            Some(UpdateLaw::LeastSquaresSquareRoot) => Some("least_squares_square_root"),
+            _ => None,
+        };
+        if let (true, Some(law)) = (sampled, continuous_only) {
+            return Err(invalid(
+                file,
+                "controller.estimator.update",
+                format!(
+                    "\"{law}\" integrates the gain in continuous time; on a sampled plant the controller's period update is written in information form (\"least_squares\" or \"gradient\")"
+                ),
+            ));
+        }
         let named = |field: &str, message: String| invalid(file, field, message);
         let plant = crate::plant::resolve(&s.plant, &robot, n, file, &named)?;
         let scenario = Scenario {
