@@ -10,11 +10,16 @@
 //!
 //! `validate [--out DIR] [--t1 S]` writes one CSV per run (one row per
 //! control period: the plant's true θ, θ̇, the measured ones, the command
-//! and the applied torque, the controller's signals) and `summary.md`, and
-//! prints the summary. It exits 1 if a run could not be set up.
+//! and the applied torque, the controller's signals), `summary.md`, and the
+//! figures of both ladders into `figures/` (`figures.rs`), and prints the
+//! summary. It exits 1 if a run could not be set up.
 
+mod figures;
 mod paper;
+mod signals;
 mod summary;
+
+use signals::Signals;
 
 use faer::Col;
 use selfmotion_control::{SampledController, SubTask};
@@ -166,6 +171,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     )?;
     writeln!(summary, "| rung | plant | {} |", summary::HEADER)?;
     writeln!(summary, "|---|---|---|---|---|---|---|---|---|---|")?;
+    let mut curves = Vec::new();
     for (k, rung) in ladder(&Mismatch::exact(&chain)).into_iter().enumerate() {
         for mujoco in [true, false] {
             let (closed_loop, y0) = scenario.build()?;
@@ -202,15 +208,24 @@ fn run() -> Result<(), Box<dyn Error>> {
             let name = if mujoco { "MuJoCo" } else { "selfmotion" };
             let file = out.join(format!("rung{}_{}.csv", k + 1, name.to_lowercase()));
             table.write_csv(std::io::BufWriter::new(std::fs::File::create(&file)?))?;
+            let truth: Vec<f64> = truth.iter().copied().collect();
+            let signals = Signals::of(&table, &limits, &truth)?;
             writeln!(
                 summary,
                 "| {} | {name} | {} |",
                 rung.name,
-                summary::summarize(&table, &limits, failure)
+                summary::summarize(&table, &signals, failure)
             )?;
+            // selfmotion's plant once, as the reference: its rungs 1-3 are
+            // the same run.
+            if mujoco || k == 0 {
+                curves.push((format!("{name} {}", rung.name), signals));
+            }
         }
     }
-    paper::ladder(&out, &mut summary)?;
+    let figures = out.join("figures");
+    figures::plot(&figures, "panda", "Panda ladder", &curves)?;
+    paper::ladder(&out, &figures, &mut summary)?;
     print!("{summary}");
     std::fs::write(out.join("summary.md"), &summary)?;
     Ok(())

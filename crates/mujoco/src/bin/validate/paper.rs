@@ -4,9 +4,10 @@
 //! sampled at 1 ms on MuJoCo, compiled from `robots/paper_arm.urdf`), on
 //! selfmotion's sampled plant, and on MuJoCo with what eq. (68) leaves out.
 
-use crate::summary;
+use crate::signals::Signals;
+use crate::{figures, summary};
 use selfmotion_mujoco::scenario_plant;
-use selfmotion_scenario::{Outcome, Override, PlantKind, Resolved};
+use selfmotion_scenario::{Built, Outcome, Override, PlantKind, Resolved};
 use selfmotion_sim::{Control, Table};
 use std::error::Error;
 use std::fmt::Write as _;
@@ -72,6 +73,9 @@ const RUNGS: [Rung; 8] = [
     },
 ];
 
+/// The window of the second set of figures (s): the sampled runs' failures.
+const EARLY: f64 = 4.0;
+
 /// The largest `|θ − θ_reference|` (rad) at the reference's sample times.
 fn distance(table: &Table, reference: &Table) -> f64 {
     let (a, b) = (
@@ -106,10 +110,20 @@ fn simulate(resolved: &Resolved) -> Result<Outcome, Box<dyn Error>> {
     })
 }
 
+/// The paper arm's true φ in the controller's parameterization, from the
+/// loop `resolved` builds.
+fn truth(resolved: &Resolved) -> Result<Vec<f64>, Box<dyn Error>> {
+    match resolved.build()? {
+        Built::Paper(closed_loop, _) => Ok(closed_loop.true_parameters().iter().copied().collect()),
+        _ => Err(format!("{}: not the paper's arm", resolved.file.display()).into()),
+    }
+}
+
 /// Runs [`RUNGS`] over the reproduction's window (`scenarios/paper.toml`'s
-/// `t1`, 40 s), writes `paper_K.csv` into `out` and appends their table to
-/// `summary`.
-pub fn ladder(out: &Path, summary: &mut String) -> Result<(), Box<dyn Error>> {
+/// `t1`, 40 s), writes `paper_K.csv` into `out`, appends their table to
+/// `summary` and draws their figures into `figures` (`paper_*` over the
+/// whole window, `paper_first_4s_*` over its first 4 s).
+pub fn ladder(out: &Path, figures: &Path, summary: &mut String) -> Result<(), Box<dyn Error>> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
     let t1 = Resolved::read(&dir.join("paper.toml"))?
         .scenario
@@ -128,6 +142,7 @@ pub fn ladder(out: &Path, summary: &mut String) -> Result<(), Box<dyn Error>> {
     )?;
     writeln!(summary, "|---|---|---|---|---|---|---|---|---|---|")?;
     let mut reference: Option<Table> = None;
+    let mut curves = Vec::new();
     for (k, rung) in RUNGS.iter().enumerate() {
         let mut set = rung
             .set
@@ -145,14 +160,27 @@ pub fn ladder(out: &Path, summary: &mut String) -> Result<(), Box<dyn Error>> {
         let gap = reference
             .as_ref()
             .map_or(0.0, |r| distance(&outcome.table, r));
+        let signals = Signals::of(&outcome.table, &limits, &truth(&resolved)?)?;
         writeln!(
             summary,
             "| {} | {} | {:.3} |",
             rung.name,
-            summary::summarize(&outcome.table, &limits, outcome.failure.clone()),
+            summary::summarize(&outcome.table, &signals, outcome.failure.clone()),
             1e3 * gap
         )?;
+        curves.push((rung.name.to_string(), signals));
         reference.get_or_insert(outcome.table);
     }
-    Ok(())
+    figures::plot(figures, "paper", "The paper's arm", &curves)?;
+    // Most rungs stop within 2.2–3.1 s: the same curves over their first 4 s.
+    let early: Vec<_> = curves
+        .iter()
+        .map(|(label, signals)| (label.clone(), signals.until(EARLY)))
+        .collect();
+    figures::plot(
+        figures,
+        "paper_first_4s",
+        "The paper's arm, first 4 s",
+        &early,
+    )
 }
