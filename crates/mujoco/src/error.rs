@@ -106,4 +106,13 @@ pub enum MujocoError {
         /// Which warning.
         warning: String,
     },
+    /// Offscreen rendering or writing its images failed (feature `render`):
+    /// no OpenGL context (no EGL, no device), a full scene, a file that
+    /// cannot be written.
+    #[cfg(feature = "render")]
+    #[error("rendering: {message}")]
+    Render {
+        /// What failed, with its causes.
+        message: String,
+    },
 }

@@ -32,6 +32,13 @@
 //! (`MUJOCO_DYNAMIC_LINK_DIR`) and shares the root's `target/`; this crate's
 //! build script adds an rpath, so its binaries find the library.
 //!
+//! # Pictures
+//! With the feature `render`, the module `render` draws a run offscreen (EGL, no
+//! window): the robot at each recorded θ, the desired path and the tool's
+//! trace, written as PNGs and an animated GIF; the `render` program
+//! (`cargo run --release --features render --bin render`) makes those of
+//! `docs/validation/render/`.
+//!
 //! # Example
 //! MuJoCo's inertia of the Panda is selfmotion's, plus the armature on the
 //! diagonal:
@@ -57,6 +64,8 @@
 
 mod error;
 mod plant;
+#[cfg(feature = "render")]
+pub mod render;
 mod robot;
 mod scenario;
 mod settings;

@@ -182,6 +182,12 @@ impl MujocoPlant {
         &self.constraint
     }
 
+    /// Where each joint of the controller's model lives in MuJoCo's arrays.
+    #[cfg(feature = "render")]
+    pub(crate) fn joints(&self) -> &[JointAddress] {
+        &self.joints
+    }
+
     /// MuJoCo steps taken so far.
     pub fn steps(&self) -> u64 {
         self.steps
