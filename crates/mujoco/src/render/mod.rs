@@ -7,8 +7,9 @@
 //! window, no X server). On a machine without a GPU, Mesa's software
 //! device does it: install `libegl1 libegl-mesa0 libgl1-mesa-dri` (Debian,
 //! Ubuntu). The device is chosen through `EGL_EXT_device_enumeration`, so
-//! no `EGL_PLATFORM` setting is needed (`EGL_PLATFORM=surfaceless` is
-//! harmless). Without EGL, or with no device that opens a context,
+//! no `EGL_PLATFORM` setting is needed (the tests pass with none, with
+//! `surfaceless` and with `x11` and no display). Without EGL, or with no
+//! device that opens a context,
 //! [`ArmRenderer::new`] returns [`MujocoError::Render`] naming the
 //! packages; it does not panic.
 //!
@@ -21,6 +22,31 @@
 //!
 //! OpenGL contexts belong to the thread that made them: make, use and drop
 //! an [`ArmRenderer`] on one thread.
+//!
+//! # Example
+//! The Panda at θ with a 5 cm circle drawn around its tool point, as a PNG
+//! (`no_run`: it needs EGL):
+//! ```no_run
+//! use selfmotion_model::chain::SerialChain;
+//! use selfmotion_mujoco::render::{ArmRenderer, Camera, Overlay, write_png};
+//! use selfmotion_mujoco::{MujocoPlant, MujocoRobot, PlantSettings};
+//!
+//! let urdf = std::fs::read_to_string("robots/panda.urdf")?;
+//! let chain = SerialChain::from_urdf_str(&urdf, "panda_tool")?;
+//! let robot = MujocoRobot::from_urdf(&urdf, &chain, PlantSettings::exact(&chain))?;
+//! let theta = [0.3, -0.5, -0.4, -2.2, 0.4, 1.3, 2.3];
+//! let plant = MujocoPlant::new(robot, 0.0, &theta, &[0.0; 7])?;
+//! let camera = Camera { lookat: [0.2, 0.0, 0.4], distance: 1.5, azimuth: 115.0, elevation: -15.0 };
+//! let mut renderer = ArmRenderer::new(&plant, 640, 480, camera)?;
+//! let tool = [0.45, 0.0, 0.45]; // the tool point, from the task map
+//! let circle: Vec<[f64; 3]> = (0..=64)
+//!     .map(|k| f64::from(k) * std::f64::consts::TAU / 64.0)
+//!     .map(|a| [tool[0] + 0.05 * a.cos(), tool[1], tool[2] + 0.05 * a.sin()])
+//!     .collect();
+//! let overlay = Overlay { path: &circle, trace: &[], desired: None, tool };
+//! write_png(&renderer.frame(&theta, &overlay)?, std::path::Path::new("panda.png"))?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod image;
 mod scene;
