@@ -3,7 +3,8 @@
 //! `target/mujoco` when it is missing (`crates/mujoco/install-mujoco.sh`),
 //! then runs the `validate` program of `crates/mujoco` (a Cargo workspace of
 //! its own, so that `cargo test --workspace` never needs MuJoCo) in release
-//! mode, which writes one CSV per run and `summary.md` into `--out`.
+//! mode, which writes one CSV per run, `summary.md` and the figures
+//! (`figures/*.png`, `*.svg`) into `--out`.
 
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -12,7 +13,7 @@ use std::process::Command;
 /// Options of `cargo xtask validate`.
 #[derive(Debug, Args)]
 pub struct ValidateArgs {
-    /// Folder for the runs' CSVs and summary.md (created if missing)
+    /// Folder for the runs' CSVs, summary.md and figures/ (created if missing)
     #[arg(long, default_value = "target/validation")]
     pub out: PathBuf,
     /// Simulated time of each run (s, > 0)
