@@ -41,7 +41,14 @@ fn closed_loop(c: &mut Criterion) {
     let mut group = c.benchmark_group("paper_closed_loop");
     group.sample_size(10);
     group.bench_function("100s_ks2", |b| {
-        b.iter(|| black_box(run_100s(Update::LeastSquares, integrator).table.rows().len()))
+        b.iter(|| {
+            black_box(
+                run_100s(Update::LeastSquares, integrator)
+                    .table
+                    .rows()
+                    .len(),
+            )
+        })
     });
     group.finish();
     let mut group = c.benchmark_group("gain_forms");

@@ -206,7 +206,14 @@ fn bench_estimator<D: Dynamics>(
         ("/covariance", Update::LeastSquaresCovariance),
         ("/square_root", Update::LeastSquaresSquareRoot),
     ] {
-        bench_form(c, &format!("{name}{form}"), model, phi, certificate.clone(), update);
+        bench_form(
+            c,
+            &format!("{name}{form}"),
+            model,
+            phi,
+            certificate.clone(),
+            update,
+        );
     }
 }
 
