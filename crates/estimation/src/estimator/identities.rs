@@ -23,18 +23,21 @@ impl Estimator {
         let s = self.layout.split(state)?;
         check_col("phi_true", phi_true, self.layout.p)?;
         let p = self.layout.p;
-        let tilde = Col::from_fn(p, |i| phi_true[i] - s.phi[i]);
+        let error = |i: usize| phi_true[i] - s.phi[i];
+        // The information form in place (the recorder calls this at every
+        // sample); the other two through a factor of the gain.
         match self.settings.update.gain_form() {
             GainForm::Information => {
                 let mut sum = 0.0;
                 for j in 0..p {
                     for i in 0..p {
-                        sum += tilde[i] * s.gain[(i, j)] * tilde[j];
+                        sum += error(i) * s.gain[(i, j)] * error(j);
                     }
                 }
                 Ok(0.5 * sum)
             }
             GainForm::Covariance => {
+                let tilde = Col::from_fn(p, error);
                 let factor = s.gain.llt(Side::Lower).map_err(|_| {
                     EstimationError::CovarianceNotPositiveDefinite {
                         lambda_min: smallest_eigenvalue(s.gain),
@@ -44,7 +47,7 @@ impl Estimator {
                 Ok(0.5 * (tilde.transpose() * &solved))
             }
             GainForm::SquareRoot => {
-                let solved = s.gain.partial_piv_lu().solve(&tilde);
+                let solved = s.gain.partial_piv_lu().solve(Col::from_fn(p, error));
                 if !solved.is_all_finite() {
                     return Err(EstimationError::SquareRootSingular);
                 }
